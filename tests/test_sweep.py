@@ -203,6 +203,35 @@ def test_truncated_or_corrupt_files_are_recomputed(tmp_path):
     assert store.missing(runs) == []
 
 
+def stale_worker(config: RunConfig) -> dict:
+    """A worker whose installed auv_mujoco is another version (a stale cluster)."""
+    record = run_one(config)
+    record["versions"] = {**record["versions"], "auv_mujoco": "0.0.0.stale"}
+    return record
+
+
+def test_records_of_another_package_version_are_stale_and_recomputed(tmp_path):
+    spec = _spec(controllers=("pd",), noise=(1.0,), seeds=(0,))
+    runs = spec.runs()
+    run_sweep(spec, tmp_path, executor=InlineExecutor())
+    old = RunStore(tmp_path, version="0.0.0.stale")
+    assert old.missing(runs) == runs  # this version's files are stale to another one
+    record = RunStore(tmp_path).load(runs[0].key())
+    record["versions"]["auv_mujoco"] = "0.0.0.stale"
+    old.write({k: v for k, v in record.items() if k != "checksum"})  # valid checksum
+    assert RunStore(tmp_path).missing(runs) == runs[:1]
+    again = run_sweep(spec, tmp_path, executor=InlineExecutor(), worker=counting_worker)
+    assert again.computed == 1 and COMPUTED == [runs[0].key()] and again.complete
+
+
+def test_a_worker_on_another_package_version_is_refused(tmp_path):
+    spec = _spec(controllers=("pd",), noise=(1.0,), seeds=(0,))
+    report = run_sweep(spec, tmp_path, executor=InlineExecutor(), worker=stale_worker)
+    assert report.computed == 0 and len(report.failed) == len(spec.runs())
+    assert all("worker runs auv_mujoco 0.0.0.stale" in m for _, m in report.failed)
+    assert RunStore(tmp_path).missing(spec.runs()) == spec.runs()
+
+
 def test_divergence_is_a_recorded_outcome_not_a_crash(tmp_path):
     spec = SweepSpec(controllers=("hybrid",), gains={"equivalent": ("continuous", "discrete")},
                      duration=0.5, dt=1e-3)

@@ -5,7 +5,9 @@
 futures), and writes each record the moment it arrives, from this process: workers
 need no shared file system, and a sweep killed at any point keeps every run that
 finished. A run whose worker raised stays missing and is reported; the next call
-computes it again. A progress bar shows counts, rate and ETA.
+computes it again. A record from a worker that runs another auv_mujoco version than
+this process (a Dask cluster with a stale install) is refused the same way. A
+progress bar shows counts, rate and ETA.
 """
 
 from __future__ import annotations
@@ -125,6 +127,11 @@ class _Drive:
             record = future.result()
             if not isinstance(record, dict) or record.get("key") != key:
                 raise TypeError(f"worker returned no record of run {key}: {str(record)[:80]}")
+            theirs = self.store.record_version(record)
+            if theirs != self.store.version:
+                raise RuntimeError(f"the worker runs auv_mujoco {theirs}, this process "
+                                   f"{self.store.version}: install the same version on "
+                                   "every worker")
         except Exception as exc:
             self.failed.append((key, f"{type(exc).__name__}: {exc}"))
             bar.set_postfix(skipped=self.skipped, failed=len(self.failed))

@@ -3,9 +3,11 @@
 ``<root>/runs/<key>.json`` holds one record of :func:`auv_mujoco.sweep.worker.run_one`
 plus a ``checksum`` (:func:`auv_mujoco.versions.config_hash` of the record without it). Files are
 written whole or not at all (:func:`auv_mujoco.io.atomic_path`). A file is *valid*
-only if it parses, has this schema, its checksum matches, its key is its name and
-its stored configuration hashes to that key; anything else (truncated by a kill,
-edited, from another schema) is treated as missing and recomputed.
+only if it parses, has this schema, its checksum matches, its key is its name, its
+stored configuration hashes to that key and it was computed by this version of
+auv_mujoco; anything else (truncated by a kill, edited, from another schema, *stale*:
+from another package version, whose numerics may differ) is treated as missing and
+recomputed.
 """
 
 from __future__ import annotations
@@ -15,11 +17,11 @@ from pathlib import Path
 
 from auv_mujoco.io import write_text
 from auv_mujoco.sweep.config import SCHEMA, RunConfig
-from auv_mujoco.versions import config_hash
+from auv_mujoco.versions import config_hash, package_version
 
 __all__ = ["RunStore"]
 
-REQUIRED = ("schema", "key", "config", "outcome", "metrics", "checksum")
+REQUIRED = ("schema", "key", "config", "outcome", "metrics", "versions", "checksum")
 
 
 def _checksum(record: dict) -> str:
@@ -28,11 +30,18 @@ def _checksum(record: dict) -> str:
 
 
 class RunStore:
-    """The run files of one sweep directory ``root``."""
+    """The run files of one sweep directory ``root``; records of a ``version`` other
+    than ``version`` (default: the installed auv_mujoco's) are stale."""
 
-    def __init__(self, root):
+    def __init__(self, root, version: str | None = None):
         self.root = Path(root)
         self.runs = self.root / "runs"
+        self.version = package_version() if version is None else version
+
+    def record_version(self, record: dict) -> str | None:
+        """The auv_mujoco version that computed ``record`` (``None`` if it does not say)."""
+        versions = record.get("versions")
+        return versions.get("auv_mujoco") if isinstance(versions, dict) else None
 
     def path(self, key: str) -> Path:
         return self.runs / f"{key}.json"
@@ -61,11 +70,12 @@ class RunStore:
         """The configurations without a valid result file, in order."""
         return [c for c in configs if not self.has(c.key())]
 
-    @staticmethod
-    def _valid(key: str, record) -> bool:
+    def _valid(self, key: str, record) -> bool:
         if not isinstance(record, dict) or any(k not in record for k in REQUIRED):
             return False
         if record["schema"] != SCHEMA or record["key"] != key:
+            return False
+        if self.record_version(record) != self.version:
             return False
         if record["checksum"] != _checksum(record):
             return False
