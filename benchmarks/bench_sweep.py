@@ -1,30 +1,40 @@
 """Sweep throughput: one local worker vs two vs a two-worker Dask cluster (issue 7).
 
 Target: two local workers >= 1.8x one worker on a 16-run sweep. Each mode computes the
-same 16 runs (2 controllers x 8 seeds, noise 10 N) from scratch into a fresh directory.
+same 16 runs (fsmc and hybrid x 8 seeds, noise 10 N, the paper's full 628 s path at
+1 ms by default) from scratch into a fresh directory.
 
-- ``cold``: ``run_sweep(workers=N)`` end to end, including spawning the pool (each
-  worker imports numpy, auv_mujoco and any compiled kernels).
+- ``cold``: ``run_sweep(workers=N)`` end to end, including starting the pool (each
+  worker imports numpy, numba and auv_mujoco and loads the compiled kernels from
+  numba's cache: a fixed start-up ``S`` that N workers pay at once, so a cold pool's
+  speedup is at most ``(S + 16 r) / (S + 8 r)`` for runs of ``r`` seconds).
 - ``warm``: the executor is started and every worker has run one tiny simulation before
   timing: the throughput of the pool itself. The Dask cluster (a ``LocalCluster`` of 2
   worker processes, 1 thread each) is always warm, as an existing cluster would be.
 
-For the cold pool, "busy cores" is the workers' CPU time over the wall time: about 1
-and 2 on an idle machine; less where other work takes the cores. The run length is
-calibrated so one run takes about ``--run-s`` seconds on this machine.
-Modes are interleaved over ``--repeat`` rounds; speedups are ratios within a round (the
-machine may be shared: the load average is printed).
+Each round also says where a shortfall comes from, measured in that round:
 
-    python benchmarks/bench_sweep.py [--run-s 1.0] [--repeat 2]
+- ``run slowdown``: the mean wall time of one run while two run at once over its mean
+  alone (from the records' ``wall_s``): contention for the host's cores and memory;
+- ``probe slowdown``: the same ratio for a pure-Python arithmetic loop with no memory
+  traffic, run alone then in two processes at once: what the host itself costs two
+  concurrent processes (on a VM whose vCPUs share physical cores, well above 1);
+- ``scheduling``: the runs' summed wall time over (workers x the sweep's wall time):
+  the share of the sweep the workers spent inside runs (start-up, idle tails, IPC and
+  the parent's file writes are the rest).
 
-The last line gives the median and best speedup over the rounds.
+Rounds are interleaved (the machine may be shared: the load average is printed) and
+the last line gives the median and best speedup over the rounds.
+
+    python benchmarks/bench_sweep.py [--duration 628] [--repeat 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
+import multiprocessing
 import os
-import resource
 import statistics
 import tempfile
 import time
@@ -33,8 +43,8 @@ from auv_mujoco.sweep import RunConfig, SweepSpec, dask_executor, run_one, run_s
 from auv_mujoco.sweep.executors import local_executor
 
 DT = 1e-3
-PROBE_S = 0.5  # simulated seconds of the calibration run
 WARM_HOLD_S = 0.5  # a warm-up task holds its worker so that every worker gets one
+PROBE_LOOPS = 3_000_000  # iterations of the host probe (~0.3 s of pure Python)
 
 
 def warm_task(_: int) -> None:
@@ -49,27 +59,27 @@ def warmed(executor, workers: int):
     return executor
 
 
-def calibrate(run_s: float) -> float:
-    """Simulated duration [s] whose run takes about ``run_s`` wall seconds here: double
-    the duration until a run takes half that, then scale linearly."""
-    run_one(RunConfig("hybrid", duration=PROBE_S, dt=DT))  # warm caches / compilation
-    duration = PROBE_S
-    while True:
-        start = time.perf_counter()
-        run_one(RunConfig("hybrid", duration=duration, dt=DT))
-        wall = time.perf_counter() - start
-        if wall >= 0.5 * run_s:
-            return round(duration * run_s / wall, 1)
-        duration *= 2.0
+def probe_task(loops: int) -> float:
+    """Wall seconds of a pure-Python arithmetic loop (no memory traffic)."""
+    start = time.perf_counter()
+    s = 0.0
+    for i in range(loops):
+        s += (i * 0.5) % 3.1
+    return time.perf_counter() - start
 
 
-def children_cpu_s() -> float:
-    """User + system CPU seconds of this process's finished (reaped) child processes."""
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+def probe_slowdown(repeat: int = 3) -> float:
+    """Median time of the probe in two processes at once over its median alone."""
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=ctx) as ex:
+        list(ex.map(probe_task, [1000, 1000]))
+        alone = [ex.submit(probe_task, PROBE_LOOPS).result() for _ in range(repeat)]
+        pair = [t for _ in range(repeat) for t in ex.map(probe_task, [PROBE_LOOPS] * 2)]
+    return statistics.median(pair) / statistics.median(alone)
 
 
-def timed(spec: SweepSpec, **where) -> float:
+def timed(spec: SweepSpec, **where) -> tuple[float, list[float]]:
+    """(sweep wall time, each run's own wall time) of ``spec`` computed from scratch."""
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
         report = run_sweep(spec, out, **where)
@@ -77,45 +87,53 @@ def timed(spec: SweepSpec, **where) -> float:
     if report.failed or report.computed != report.total:
         raise SystemExit(f"benchmark sweep incomplete: {report.computed}/{report.total} "
                          f"computed, failures: {report.failed[:3]}")
-    return wall
+    return wall, [r["metrics"]["wall_s"] for r in report.records]
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--run-s", type=float, default=1.0, help="target wall time of one run [s]")
-    p.add_argument("--repeat", type=int, default=2, help="interleaved rounds")
+    p.add_argument("--duration", type=float, default=628.0,
+                   help="simulated seconds of each run (default: the paper's 628 s path)")
+    p.add_argument("--repeat", type=int, default=3, help="interleaved rounds")
     args = p.parse_args()
     from distributed import LocalCluster
 
-    duration = calibrate(args.run_s)
     spec = SweepSpec(controllers=("fsmc", "hybrid"), seeds=tuple(range(8)), noise=(10.0,),
-                     duration=duration, dt=DT)
-    print(f"16 runs of {duration:g} s simulated at dt={DT:g} s; cores: {os.cpu_count()}; "
-          f"load average before: {os.getloadavg()[0]:.2f}")
+                     duration=args.duration, dt=DT)
+    n_runs = len(spec.runs())
+    print(f"{n_runs} runs of {args.duration:g} s simulated at dt={DT:g} s; cores: "
+          f"{os.cpu_count()}; load average before: {os.getloadavg()[0]:.2f}")
     ratios: dict[str, list[float]] = {"cold": [], "warm": [], "dask": []}
+    causes: dict[str, list[float]] = {"run slowdown": [], "probe slowdown": [],
+                                      "scheduling (warm, 2 workers)": []}
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
         for r in range(args.repeat):
-            cold, busy = [], []
-            for n in (1, 2):  # a cold pool's workers are reaped: their CPU time counts
-                cpu0 = children_cpu_s()
-                cold.append(timed(spec, workers=n))
-                busy.append((children_cpu_s() - cpu0) / cold[-1])
-            warm = []
+            cold = [timed(spec, workers=n)[0] for n in (1, 2)]
+            warm, runs = [], []
             for n in (1, 2):
                 with local_executor(n) as ex:
-                    warm.append(timed(spec, executor=warmed(ex, n)))
+                    wall, each = timed(spec, executor=warmed(ex, n))
+                warm.append(wall)
+                runs.append(each)
             with dask_executor(cluster.scheduler_address) as ex:
-                dask = timed(spec, executor=warmed(ex, 2))
-            ratios["cold"].append(cold[0] / cold[1])
-            ratios["warm"].append(warm[0] / warm[1])
-            ratios["dask"].append(warm[0] / dask)
+                dask = timed(spec, executor=warmed(ex, 2))[0]
+            probe = probe_slowdown()
+            slowdown = statistics.mean(runs[1]) / statistics.mean(runs[0])
+            scheduling = sum(runs[1]) / (2 * warm[1])
+            for key, value in (("cold", cold[0] / cold[1]), ("warm", warm[0] / warm[1]),
+                               ("dask", warm[0] / dask)):
+                ratios[key].append(value)
+            for key, value in zip(causes, (slowdown, probe, scheduling), strict=True):
+                causes[key].append(value)
             print(f"round {r}: cold 1 worker {cold[0]:5.2f} s, 2 workers {cold[1]:5.2f} s "
-                  f"(x{cold[0] / cold[1]:.2f}; busy cores {busy[0]:.2f}, {busy[1]:.2f}) | "
-                  f"warm 1 worker {warm[0]:5.2f} s, "
-                  f"2 workers {warm[1]:5.2f} s (x{warm[0] / warm[1]:.2f}) | dask 2 workers "
-                  f"{dask:5.2f} s (x{warm[0] / dask:.2f} vs warm 1) | "
+                  f"(x{cold[0] / cold[1]:.2f}) | warm {warm[0]:5.2f} s, {warm[1]:5.2f} s "
+                  f"(x{warm[0] / warm[1]:.2f}) | dask 2 workers {dask:5.2f} s "
+                  f"(x{warm[0] / dask:.2f} vs warm 1) | run slowdown x{slowdown:.2f}, "
+                  f"probe slowdown x{probe:.2f}, scheduling {scheduling:.3f} | "
                   f"load {os.getloadavg()[0]:.2f}", flush=True)
+    print("where it goes (median over rounds): " + ", ".join(
+        f"{k} {statistics.median(v):.3f}" for k, v in causes.items()))
     print("median speedup over rounds: " + ", ".join(
         f"{k} x{statistics.median(v):.2f} (best x{max(v):.2f})" for k, v in ratios.items()))
 

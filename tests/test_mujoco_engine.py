@@ -213,3 +213,25 @@ def test_raw_callback_slot_is_mujocos_global_and_is_restored():
         f.step(np.array([5.0, 3.0, 1.0]), np.array([0.1, 0.2, 0.3]))
         g.step(np.array([5.0, 3.0, 1.0]), np.array([0.1, 0.2, 0.3]))
     np.testing.assert_array_equal(np.concatenate(f.state()), np.concatenate(g.state()))
+
+
+def test_mujoco_is_imported_only_by_runs_that_use_it():
+    """The analytic path (and a sweep worker's start) never pays for importing MuJoCo;
+    the engine is listed from the start and loads on first use."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import auv_mujoco, auv_mujoco.sweep.__main__\n"
+        "from auv_mujoco.engines import ENGINES\n"
+        "assert sorted(ENGINES) == ['analytic', 'mujoco'], sorted(ENGINES)\n"
+        "r = auv_mujoco.simulate('hybrid', duration=0.05, dt=1e-2)\n"
+        "assert 'mujoco' not in sys.modules and not ENGINES.loaded('mujoco')\n"
+        "auv_mujoco.simulate('hybrid', 'mujoco', duration=0.05, dt=1e-2)\n"
+        "from auv_mujoco.engines import MujocoEngine\n"
+        "assert 'mujoco' in sys.modules and ENGINES['mujoco'] is MujocoEngine\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]

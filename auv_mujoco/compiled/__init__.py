@@ -15,12 +15,12 @@ run in a fresh checkout compiles them once (seconds).
 
 import importlib
 
-from auv_mujoco.compiled.registry import LOOPS, available, unsupported_reason
+from auv_mujoco.compiled.registry import available, loop_module, unsupported_reason
 
 __all__ = ["available", "run_compiled", "unsupported_reason"]
 
 
 def run_compiled(ctrl, plant_engine, scenario, E):
     """The closed loop of ``simulate._run_loop`` in compiled code: ``(t, eta, nu, tau)``."""
-    loop = importlib.import_module(LOOPS[type(plant_engine)])  # imports numba when used
+    loop = importlib.import_module(loop_module(plant_engine))  # imports numba when used
     return loop.run_loop(ctrl, plant_engine, scenario, E)

@@ -5,12 +5,11 @@ from __future__ import annotations
 import importlib.util
 
 from auv_mujoco.controllers import FSMCController, HybridController, PDController
-from auv_mujoco.engines import AnalyticEngine, MujocoEngine
+from auv_mujoco.engines import ENGINES
 from auv_mujoco.fractional import FastGL
-from auv_mujoco.mujoco import compiled as mujoco_compiled
 from auv_mujoco.reference import CircleReference, SineReference
 
-__all__ = ["LAWS", "LOOPS", "REFERENCES", "available", "unsupported_reason"]
+__all__ = ["LAWS", "LOOPS", "REFERENCES", "available", "loop_module", "unsupported_reason"]
 
 # Exact classes (a subclass may change the law, so it takes the pure path).
 LAWS = {FSMCController: "sliding", HybridController: "sliding", PDController: "pd"}
@@ -18,13 +17,23 @@ REFERENCES = {
     SineReference: ("sine", lambda r: (r.amplitude_x, r.amplitude_y, r.omega)),
     CircleReference: ("circle", lambda r: (r.radius, r.omega, r.center_x, r.center_y)),
 }
-# Engine class -> the module whose run_loop drives it (imported only when used).
-LOOPS = {AnalyticEngine: "auv_mujoco.compiled.loop",
-         MujocoEngine: "auv_mujoco.compiled.mujoco_loop"}
+# Engine name -> the module whose run_loop drives it (imported only when used). Only the
+# registered class itself qualifies (a subclass may change the plant).
+LOOPS = {"analytic": "auv_mujoco.compiled.loop", "mujoco": "auv_mujoco.compiled.mujoco_loop"}
 
 
-def _mujoco_reason(engine: MujocoEngine) -> str | None:
+def loop_module(plant_engine) -> str | None:
+    """The compiled loop's module for ``plant_engine``, or None if it has none."""
+    name = getattr(type(plant_engine), "name", None)
+    if name not in LOOPS or ENGINES.get(name) is not type(plant_engine):
+        return None
+    return LOOPS[name]
+
+
+def _mujoco_reason(engine) -> str | None:
     """Why the MuJoCo loop cannot step ``engine`` in compiled code (None if it can)."""
+    from auv_mujoco.mujoco import compiled as mujoco_compiled
+
     if engine.forces.kind != "compiled":
         return f"passive={engine.forces.kind!r}: the compiled loop needs the compiled " \
                "callback (passive='compiled' or 'auto')"
@@ -43,11 +52,12 @@ def unsupported_reason(ctrl, plant_engine) -> str | None:
     """None if the compiled loop can run ``ctrl`` on ``plant_engine``, else why not."""
     if not available():
         return "numba is not installed"
-    if type(plant_engine) not in LOOPS:
-        names = ", ".join(repr(cls.name) for cls in LOOPS)
+    module = loop_module(plant_engine)
+    if module is None:
+        names = ", ".join(map(repr, LOOPS))
         return f"engine {getattr(plant_engine, 'name', plant_engine)!r} has no compiled " \
                f"kernel (only {names})"
-    if type(plant_engine) is MujocoEngine and (reason := _mujoco_reason(plant_engine)):
+    if module == LOOPS["mujoco"] and (reason := _mujoco_reason(plant_engine)):
         return reason
     if type(ctrl) not in LAWS:
         names = ", ".join(sorted(cls.name for cls in LAWS))
