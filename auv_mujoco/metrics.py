@@ -19,16 +19,18 @@ def total_variation_rate(signal: np.ndarray, duration: float) -> float:
 def hf_power_fraction(signals: np.ndarray, dt: float, cutoff_hz: float = HF_CUTOFF_HZ) -> float:
     """Share of control power above ``cutoff_hz`` (mean removed), pooled over columns.
 
-    0 for a smooth control, near 1 for one dominated by switching chatter.
+    0 for a smooth control, near 1 for one dominated by switching chatter. The power is
+    ``|X_k|^2`` of the real DFT of each column (bins ``k / (n dt)``, ``k = 0 .. n//2``).
     """
-    x = np.atleast_2d(np.asarray(signals, float).T).T
-    x = x - x.mean(axis=0)
-    spectrum = np.abs(np.fft.rfft(x, axis=0)) ** 2
-    freqs = np.fft.rfftfreq(x.shape[0], dt)
-    total = spectrum.sum()
+    x = np.atleast_2d(np.asarray(signals, float).T)  # one contiguous row per signal
+    x = x - x.mean(axis=1, keepdims=True)
+    spectrum = np.fft.rfft(x, axis=1)
+    power = spectrum.real ** 2 + spectrum.imag ** 2
+    first = int(np.searchsorted(np.fft.rfftfreq(x.shape[1], dt), cutoff_hz, side="right"))
+    total = power.sum()
     if total == 0.0:
         return 0.0
-    return float(spectrum[freqs > cutoff_hz].sum() / total)
+    return float(power[:, first:].sum() / total)
 
 
 def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.ndarray,
