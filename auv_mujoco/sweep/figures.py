@@ -73,12 +73,14 @@ def chattering_distribution(rows, tolerance: float):
 
 def _success_curve(rows, column: str, xlabel: str, log_x: bool):
     fig, (ax,) = _new_figure()
-    for name in sorted({r["controller"] for r in rows}):
+    styles = ("o-", "s--", "^:", "D-.", "v-")  # coinciding curves stay distinguishable
+    for i, name in enumerate(sorted({r["controller"] for r in rows})):
         mine = [r for r in rows if r["controller"] == name]
         level = np.array([r[column] for r in mine], float)
         ok = np.array([r["success"] for r in mine], float)
         centres = np.unique(level)
-        ax.plot(centres, [ok[level == c].mean() for c in centres], "o-", label=name)
+        ax.plot(centres, [ok[level == c].mean() for c in centres], styles[i % len(styles)],
+                label=name, markersize=8 - 1.5 * (i % len(styles)), alpha=0.85)
     if log_x and all(r[column] > 0 for r in rows):
         ax.set_xscale("log")
     ax.set_xlabel(xlabel)
