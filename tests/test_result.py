@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from auv_mujoco import ConfigError, Result, simulate
-from auv_mujoco.metrics import hf_power_fraction, total_variation_rate
+from auv_mujoco.metrics import compute_metrics, fft_length, hf_power_fraction, total_variation_rate
 from auv_mujoco.result import CSV_COLUMNS
 
 REQUIRED = ("e_x_max", "e_x_min", "e_y_max", "e_y_min", "rms_e_x", "rms_e_y", "tv_tau_X",
@@ -58,6 +58,49 @@ def test_total_variation_and_hf_share_closed_forms():
     assert hf_power_fraction(slow, 1e-3) < 1e-6
     assert hf_power_fraction(fast, 1e-3) > 1 - 1e-6
     assert hf_power_fraction(slow + fast, 1e-3) == pytest.approx(0.5, rel=1e-6)
+
+
+def test_long_windows_are_transformed_at_an_fft_friendly_length():
+    # lengths up to 4096 are used whole; longer ones lose at most 2 % at the start
+    assert [fft_length(n) for n in (1, 97, 4096)] == [1, 97, 4096]
+    assert fft_length(628001) == 627264 == 2**6 * 3**4 * 11**2  # 628001 = 11 * 37 * 1543
+    for n in [4097, 10007, 100001, 380901, 628001, *range(50_000, 60_000, 37)]:
+        m = fft_length(n)
+        assert 0.98 * n <= m <= n
+        rest = m
+        for p in (2, 3, 5, 7, 11):
+            while rest % p == 0:
+                rest //= p
+        assert rest == 1 or m == n, (n, m)
+    # the share is that of the window's last fft_length(n) samples, by definition
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(100001, 2)).cumsum(axis=0)
+    m = fft_length(100001)
+    tail = x[-m:] - x[-m:].mean(axis=0)
+    power = np.abs(np.fft.rfft(tail, axis=0)) ** 2
+    expected = power[np.fft.rfftfreq(m, 1e-3) > 5.0].sum() / power.sum()
+    assert hf_power_fraction(x, 1e-3) == pytest.approx(expected, rel=1e-12)
+    # and a long window still separates slow from fast control
+    t = np.arange(628001) * 1e-3
+    slow, fast = np.sin(2 * np.pi * 0.5 * t), np.sin(2 * np.pi * 40.0 * t)
+    assert hf_power_fraction(np.column_stack([slow, slow + fast]), 1e-3) == pytest.approx(
+        1 / 3, rel=1e-3)
+
+
+def test_metrics_take_the_window_by_time():
+    t = np.arange(0, 5.0 + 1e-9, 0.01)
+    eta = np.zeros((t.size, 3))
+    eta_d = np.column_stack([t, -2 * t, 0 * t])
+    tau = np.column_stack([np.sin(t), t, t**2])
+    m = compute_metrics(t, eta, eta_d, tau, t_from=2.0)
+    assert (m["e_x_min"], m["e_x_max"], m["e_y_min"], m["e_y_max"]) == pytest.approx(
+        (2.0, 5.0, -10.0, -4.0))
+    assert m["final_e_x"] == pytest.approx(5.0) and m["final_e_y"] == pytest.approx(-10.0)
+    late = t[t >= 2.0]
+    assert m["rms_e_x"] == pytest.approx(np.sqrt(np.mean(late**2)))
+    assert m["tv_tau_Y"] == pytest.approx(1.0)  # monotone: (5 - 2) / (5 - 2)
+    assert m["tv_tau_N"] == pytest.approx((25 - 4) / 3)
+    assert compute_metrics(t, eta, eta_d, tau, t_from=99.0)["e_x_min"] == 0.0  # whole run
 
 
 def test_metrics_window(short_run):

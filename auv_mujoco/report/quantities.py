@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.metrics import HF_CUTOFF_HZ, compute_metrics
+from auv_mujoco.metrics import HF_CUTOFF_HZ, compute_metrics, fft_length
 from auv_mujoco.result import Result
 
 __all__ = [
@@ -87,9 +87,11 @@ def rms_difference(a: Result, b: Result) -> dict[str, float]:
 
 def hf_rms(t: np.ndarray, tau: np.ndarray, cutoff_hz: float = HF_CUTOFF_HZ) -> float:
     """RMS amplitude [N] of the part of the (X, Y) control above ``cutoff_hz``,
-    ``sqrt(mean_t |tau_hf(t)|^2)`` with ``tau_hf`` the FFT high-pass of ``tau``."""
+    ``sqrt(mean_t |tau_hf(t)|^2)`` with ``tau_hf`` the FFT high-pass of ``tau``, over
+    the same samples as ``hf_power_fraction`` (the last ``fft_length(len(tau))``)."""
     x = np.asarray(tau, float)[:, :2]
-    n = x.shape[0]
+    n = fft_length(x.shape[0])
+    x = x[x.shape[0] - n :]
     if n < 2:
         return 0.0
     spectrum = np.fft.rfft(x - x.mean(axis=0), axis=0)
