@@ -16,17 +16,20 @@ Each round also says where a shortfall comes from, measured in that round:
 
 - ``run slowdown``: the mean wall time of one run while two run at once over its mean
   alone (from the records' ``wall_s``): contention for the host's cores and memory;
-- ``probe slowdown``: the same ratio for a pure-Python arithmetic loop with no memory
-  traffic, run alone then in two processes at once: what the host itself costs two
-  concurrent processes (on a VM whose vCPUs share physical cores, well above 1);
+- ``compute probe`` / ``memory probe``: the same ratio for a pure-Python arithmetic
+  loop (no memory traffic) and for numpy copies of 64 MB arrays (memory bandwidth),
+  each run alone then in two processes at once: what the host itself costs two
+  concurrent processes (1 on two free cores; above 1 on a VM whose vCPUs share
+  physical cores or memory bandwidth with other guests);
 - ``scheduling``: the runs' summed wall time over (workers x the sweep's wall time):
   the share of the sweep the workers spent inside runs (start-up, idle tails, IPC and
   the parent's file writes are the rest).
 
-Rounds are interleaved (the machine may be shared: the load average is printed) and
-the last line gives the median and best speedup over the rounds.
+Rounds are interleaved, odd rounds timing two workers before one (the machine may be
+shared: the load average is printed), and the last line gives the median and best
+speedup over the rounds.
 
-    python benchmarks/bench_sweep.py [--duration 628] [--repeat 3]
+    python benchmarks/bench_sweep.py [--duration 628] [--repeat 4]
 """
 
 from __future__ import annotations
@@ -44,7 +47,8 @@ from auv_mujoco.sweep.executors import local_executor
 
 DT = 1e-3
 WARM_HOLD_S = 0.5  # a warm-up task holds its worker so that every worker gets one
-PROBE_LOOPS = 3_000_000  # iterations of the host probe (~0.3 s of pure Python)
+PROBE_LOOPS = 3_000_000  # iterations of the compute probe (~0.3 s of pure Python)
+PROBE_COPIES = 10  # round trips of the memory probe between two 64 MB arrays (~0.2 s)
 
 
 def warm_task(_: int) -> None:
@@ -59,23 +63,43 @@ def warmed(executor, workers: int):
     return executor
 
 
-def probe_task(loops: int) -> float:
+def compute_probe() -> float:
     """Wall seconds of a pure-Python arithmetic loop (no memory traffic)."""
     start = time.perf_counter()
     s = 0.0
-    for i in range(loops):
+    for i in range(PROBE_LOOPS):
         s += (i * 0.5) % 3.1
     return time.perf_counter() - start
 
 
-def probe_slowdown(repeat: int = 3) -> float:
-    """Median time of the probe in two processes at once over its median alone."""
+def memory_probe() -> float:
+    """Wall seconds of copying 64 MB back and forth (memory bandwidth)."""
+    import numpy as np
+
+    a = np.ones(8_000_000)
+    b = np.empty_like(a)
+    start = time.perf_counter()
+    for _ in range(PROBE_COPIES):
+        np.copyto(b, a)
+        np.copyto(a, b)
+    return time.perf_counter() - start
+
+
+def _call(fn):
+    return fn()
+
+
+def probe_slowdowns(repeat: int = 3) -> tuple[float, float]:
+    """(compute, memory): median probe time in two processes at once over alone."""
     ctx = multiprocessing.get_context("spawn")
+    out = []
     with concurrent.futures.ProcessPoolExecutor(2, mp_context=ctx) as ex:
-        list(ex.map(probe_task, [1000, 1000]))
-        alone = [ex.submit(probe_task, PROBE_LOOPS).result() for _ in range(repeat)]
-        pair = [t for _ in range(repeat) for t in ex.map(probe_task, [PROBE_LOOPS] * 2)]
-    return statistics.median(pair) / statistics.median(alone)
+        list(ex.map(time.sleep, [0.1, 0.1]))  # both workers started
+        for probe in (compute_probe, memory_probe):
+            alone = [ex.submit(probe).result() for _ in range(repeat)]
+            pair = [t for _ in range(repeat) for t in ex.map(_call, [probe] * 2)]
+            out.append(statistics.median(pair) / statistics.median(alone))
+    return out[0], out[1]
 
 
 def timed(spec: SweepSpec, **where) -> tuple[float, list[float]]:
@@ -94,7 +118,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--duration", type=float, default=628.0,
                    help="simulated seconds of each run (default: the paper's 628 s path)")
-    p.add_argument("--repeat", type=int, default=3, help="interleaved rounds")
+    p.add_argument("--repeat", type=int, default=4, help="interleaved rounds")
     args = p.parse_args()
     from distributed import LocalCluster
 
@@ -104,34 +128,33 @@ def main() -> None:
     print(f"{n_runs} runs of {args.duration:g} s simulated at dt={DT:g} s; cores: "
           f"{os.cpu_count()}; load average before: {os.getloadavg()[0]:.2f}")
     ratios: dict[str, list[float]] = {"cold": [], "warm": [], "dask": []}
-    causes: dict[str, list[float]] = {"run slowdown": [], "probe slowdown": [],
-                                      "scheduling (warm, 2 workers)": []}
+    causes: dict[str, list[float]] = {"run slowdown": [], "compute probe": [],
+                                      "memory probe": [], "scheduling (warm, 2 workers)": []}
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
         for r in range(args.repeat):
-            cold = [timed(spec, workers=n)[0] for n in (1, 2)]
-            warm, runs = [], []
-            for n in (1, 2):
+            order = (1, 2) if r % 2 == 0 else (2, 1)  # cancels a drift of the host
+            cold = {n: timed(spec, workers=n)[0] for n in order}
+            warm, runs = {}, {}
+            for n in order:
                 with local_executor(n) as ex:
-                    wall, each = timed(spec, executor=warmed(ex, n))
-                warm.append(wall)
-                runs.append(each)
+                    warm[n], runs[n] = timed(spec, executor=warmed(ex, n))
             with dask_executor(cluster.scheduler_address) as ex:
                 dask = timed(spec, executor=warmed(ex, 2))[0]
-            probe = probe_slowdown()
-            slowdown = statistics.mean(runs[1]) / statistics.mean(runs[0])
-            scheduling = sum(runs[1]) / (2 * warm[1])
-            for key, value in (("cold", cold[0] / cold[1]), ("warm", warm[0] / warm[1]),
-                               ("dask", warm[0] / dask)):
+            compute, memory = probe_slowdowns()
+            slowdown = statistics.mean(runs[2]) / statistics.mean(runs[1])
+            scheduling = sum(runs[2]) / (2 * warm[2])
+            for key, value in (("cold", cold[1] / cold[2]), ("warm", warm[1] / warm[2]),
+                               ("dask", warm[1] / dask)):
                 ratios[key].append(value)
-            for key, value in zip(causes, (slowdown, probe, scheduling), strict=True):
+            for key, value in zip(causes, (slowdown, compute, memory, scheduling), strict=True):
                 causes[key].append(value)
-            print(f"round {r}: cold 1 worker {cold[0]:5.2f} s, 2 workers {cold[1]:5.2f} s "
-                  f"(x{cold[0] / cold[1]:.2f}) | warm {warm[0]:5.2f} s, {warm[1]:5.2f} s "
-                  f"(x{warm[0] / warm[1]:.2f}) | dask 2 workers {dask:5.2f} s "
-                  f"(x{warm[0] / dask:.2f} vs warm 1) | run slowdown x{slowdown:.2f}, "
-                  f"probe slowdown x{probe:.2f}, scheduling {scheduling:.3f} | "
-                  f"load {os.getloadavg()[0]:.2f}", flush=True)
+            print(f"round {r}: cold 1 worker {cold[1]:5.2f} s, 2 workers {cold[2]:5.2f} s "
+                  f"(x{cold[1] / cold[2]:.2f}) | warm {warm[1]:5.2f} s, {warm[2]:5.2f} s "
+                  f"(x{warm[1] / warm[2]:.2f}) | dask 2 workers {dask:5.2f} s "
+                  f"(x{warm[1] / dask:.2f} vs warm 1) | run slowdown x{slowdown:.2f}, "
+                  f"probes: compute x{compute:.2f}, memory x{memory:.2f} | "
+                  f"scheduling {scheduling:.3f} | load {os.getloadavg()[0]:.2f}", flush=True)
     print("where it goes (median over rounds): " + ", ".join(
         f"{k} {statistics.median(v):.3f}" for k, v in causes.items()))
     print("median speedup over rounds: " + ", ".join(
