@@ -10,7 +10,8 @@ same 16 runs (fsmc and hybrid x 8 seeds, noise 10 N, the paper's full 628 s path
   speedup is at most ``(S + 16 r) / (S + 8 r)`` for runs of ``r`` seconds).
 - ``warm``: the executor is started and every worker has run one tiny simulation before
   timing: the throughput of the pool itself. The Dask cluster (a ``LocalCluster`` of 2
-  worker processes, 1 thread each) is always warm, as an existing cluster would be.
+  worker processes, 1 thread each) is warmed the same way, as an existing cluster
+  would be; it is started for its own measurement only (idle, it takes ~12 % of a core).
 
 Each round also says where a shortfall comes from, measured in that round:
 
@@ -130,31 +131,34 @@ def main() -> None:
     ratios: dict[str, list[float]] = {"cold": [], "warm": [], "dask": []}
     causes: dict[str, list[float]] = {"run slowdown": [], "compute probe": [],
                                       "memory probe": [], "scheduling (warm, 2 workers)": []}
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster:
-        for r in range(args.repeat):
-            order = (1, 2) if r % 2 == 0 else (2, 1)  # cancels a drift of the host
-            cold = {n: timed(spec, workers=n)[0] for n in order}
-            warm, runs = {}, {}
-            for n in order:
-                with local_executor(n) as ex:
-                    warm[n], runs[n] = timed(spec, executor=warmed(ex, n))
-            with dask_executor(cluster.scheduler_address) as ex:
-                dask = timed(spec, executor=warmed(ex, 2))[0]
-            compute, memory = probe_slowdowns()
-            slowdown = statistics.mean(runs[2]) / statistics.mean(runs[1])
-            scheduling = sum(runs[2]) / (2 * warm[2])
-            for key, value in (("cold", cold[1] / cold[2]), ("warm", warm[1] / warm[2]),
-                               ("dask", warm[1] / dask)):
-                ratios[key].append(value)
-            for key, value in zip(causes, (slowdown, compute, memory, scheduling), strict=True):
-                causes[key].append(value)
-            print(f"round {r}: cold 1 worker {cold[1]:5.2f} s, 2 workers {cold[2]:5.2f} s "
-                  f"(x{cold[1] / cold[2]:.2f}) | warm {warm[1]:5.2f} s, {warm[2]:5.2f} s "
-                  f"(x{warm[1] / warm[2]:.2f}) | dask 2 workers {dask:5.2f} s "
-                  f"(x{warm[1] / dask:.2f} vs warm 1) | run slowdown x{slowdown:.2f}, "
-                  f"probes: compute x{compute:.2f}, memory x{memory:.2f} | "
-                  f"scheduling {scheduling:.3f} | load {os.getloadavg()[0]:.2f}", flush=True)
+    for r in range(args.repeat):
+        order = (1, 2) if r % 2 == 0 else (2, 1)  # cancels a drift of the host
+        cold = {n: timed(spec, workers=n)[0] for n in order}
+        warm, runs = {}, {}
+        for n in order:
+            with local_executor(n) as ex:
+                warm[n], runs[n] = timed(spec, executor=warmed(ex, n))
+        # The cluster lives only for its own measurement: idle, its scheduler and two
+        # workers still take ~12 % of a core (heartbeats, ~100 wake-ups/s per worker),
+        # which would slow the local two-worker sweeps on a two-core machine.
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, \
+                dask_executor(cluster.scheduler_address) as ex:
+            dask = timed(spec, executor=warmed(ex, 2))[0]
+        compute, memory = probe_slowdowns()
+        slowdown = statistics.mean(runs[2]) / statistics.mean(runs[1])
+        scheduling = sum(runs[2]) / (2 * warm[2])
+        for key, value in (("cold", cold[1] / cold[2]), ("warm", warm[1] / warm[2]),
+                           ("dask", warm[1] / dask)):
+            ratios[key].append(value)
+        for key, value in zip(causes, (slowdown, compute, memory, scheduling), strict=True):
+            causes[key].append(value)
+        print(f"round {r}: cold 1 worker {cold[1]:5.2f} s, 2 workers {cold[2]:5.2f} s "
+              f"(x{cold[1] / cold[2]:.2f}) | warm {warm[1]:5.2f} s, {warm[2]:5.2f} s "
+              f"(x{warm[1] / warm[2]:.2f}) | dask 2 workers {dask:5.2f} s "
+              f"(x{warm[1] / dask:.2f} vs warm 1) | run slowdown x{slowdown:.2f}, "
+              f"probes: compute x{compute:.2f}, memory x{memory:.2f} | "
+              f"scheduling {scheduling:.3f} | load {os.getloadavg()[0]:.2f}", flush=True)
     print("where it goes (median over rounds): " + ", ".join(
         f"{k} {statistics.median(v):.3f}" for k, v in causes.items()))
     print("median speedup over rounds: " + ", ".join(
