@@ -81,3 +81,21 @@ def test_simulate_rejects_unknown_controller_engine_and_option():
 def test_noise_sigma_validated():
     with pytest.raises(ConfigError, match=r"noise_std\[1\]"):
         disturbance_sequence(10, (0.1, -1.0, 0.1), 0)
+
+
+def test_registry_defers_imports_and_names_every_entry():
+    from auv_mujoco.registry import Registry
+
+    reg = Registry("widget")
+
+    @reg.register("plain")
+    class Plain:
+        pass
+
+    reg.defer("late", "fractions:Fraction")  # importable, but never registers itself
+    assert sorted(reg) == ["late", "plain"] and not reg.loaded("late")
+    with pytest.raises(ConfigError, match=r"widget='nope'.*'late', 'plain'"):
+        reg.lookup("nope")
+    with pytest.raises(RuntimeError, match="did not register itself as 'late'"):
+        reg.lookup("late")
+    assert reg.lookup("plain") is Plain and Plain.name == "plain"
