@@ -37,10 +37,10 @@ def fft_length(n: int) -> int:
     """
     if n <= FFT_EXACT_UP_TO:
         return n
-    m = n
-    while not _smooth(m):
-        m -= 1
-    return m if n - m <= FFT_MAX_TRIM * n else n
+    for m in range(n, n - int(FFT_MAX_TRIM * n) - 1, -1):
+        if _smooth(m):
+            return m
+    return n
 
 
 def total_variation_rate(signal: np.ndarray, duration: float, *,
