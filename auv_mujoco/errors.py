@@ -1,12 +1,38 @@
 """Error types raised by auv_mujoco.
 
 Every error a user can provoke is one of these; each message names the offending
-field or variable, the value, and what was expected.
+field or variable, the value, and what was expected. All of them survive pickling
+(a worker process or a Dask worker raises them; the caller gets the same type, fields
+and message), and a value is echoed shortened (:func:`short_repr`), never in full.
 """
 
 from __future__ import annotations
 
-__all__ = ["AUVError", "ConfigError", "DivergenceError", "RenderError"]
+import reprlib
+
+__all__ = ["AUVError", "ClusterError", "ConfigError", "DivergenceError", "RenderError",
+           "short_repr"]
+
+_REPR = reprlib.Repr()
+_REPR.maxstring = _REPR.maxother = 80
+_REPR.maxlist = _REPR.maxtuple = _REPR.maxset = 8
+_REPR.maxdict, _REPR.maxlevel = 6, 3
+
+
+def short_repr(value: object, limit: int = 100) -> str:
+    """``repr(value)``, cut to about ``limit`` characters (``...`` marks the cut)."""
+    try:
+        text = _REPR.repr(value)
+    except Exception:  # a repr that raises: name the type instead
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _rebuilt(cls, fields: tuple, args: tuple) -> AUVError:
+    """Unpickle an error: its fields, and its message exactly as it was raised."""
+    error = cls(*fields)
+    error.args = args
+    return error
 
 
 class AUVError(Exception):
@@ -19,13 +45,25 @@ class ConfigError(AUVError, ValueError):
     Attributes:
         field: dotted name of the offending field (e.g. ``"AUVParams.mass"``).
         value: the value that was rejected.
+        expected: what would have been accepted.
     """
 
     def __init__(self, field: str, value: object, expected: str):
         self.field = field
         self.value = value
         self.expected = expected
-        super().__init__(f"{field}={value!r} is invalid: expected {expected}")
+        super().__init__(f"{field}={short_repr(value)} is invalid: expected {expected}")
+
+    def __reduce__(self):
+        # The value may not pickle (a lambda, an open file): send its short repr instead.
+        import pickle
+
+        value = self.value
+        try:
+            pickle.dumps(value)
+        except Exception:
+            value = short_repr(value)
+        return (_rebuilt, (type(self), (self.field, value, self.expected), self.args))
 
 
 class DivergenceError(AUVError, RuntimeError):
@@ -36,6 +74,7 @@ class DivergenceError(AUVError, RuntimeError):
         step: index of that sample.
         variable: name of the first bad variable (``"x"``, ``"u"``, ``"tau_X"``...).
         value: its value.
+        reason: why it counts as diverged.
     """
 
     def __init__(self, t: float, step: int, variable: str, value: float, reason: str):
@@ -43,10 +82,20 @@ class DivergenceError(AUVError, RuntimeError):
         self.step = step
         self.variable = variable
         self.value = value
+        self.reason = reason
         super().__init__(
             f"simulation diverged at t={t:.6g} s (step {step}): {variable}={value!r} ({reason})"
         )
 
+    def __reduce__(self):
+        return (_rebuilt, (type(self), (self.t, self.step, self.variable, self.value,
+                                        self.reason), self.args))
+
 
 class RenderError(AUVError, RuntimeError):
     """Off-screen rendering or video encoding is unavailable or failed."""
+
+
+class ClusterError(AUVError, RuntimeError):
+    """The workers a sweep runs on are gone or unreachable (a lost Dask cluster, a
+    process pool whose workers died)."""
