@@ -1,13 +1,30 @@
-"""Rendering: tiny off-screen videos decode to the expected frames; settings and errors."""
+"""Rendering: tiny off-screen videos decode to the expected frames; every camera shows
+the vehicle; settings and errors."""
+
+import dataclasses
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 
 import imageio_ffmpeg
+import mujoco
 import numpy as np
 import pytest
 
-from auv_mujoco import ConfigError, RenderError, Result
-from auv_mujoco.render import RenderSettings, VideoRenderer, frame_times, render_video
+from auv_mujoco import ConfigError, RenderError, Result, simulate
+from auv_mujoco.mujoco.model import HULL_NAME, VEHICLE_MODEL, load_model
+from auv_mujoco.render import (
+    CAMERAS,
+    RenderSettings,
+    VideoRenderer,
+    frame_times,
+    make_tracks,
+    render_video,
+)
 from auv_mujoco.render import backend as backend_module
+from auv_mujoco.render.backend import backend_environment
 from auv_mujoco.render.polyline import simplify
+from auv_mujoco.render.scene import GRID_RGBA, SEABED_RGBA
+from auv_mujoco.render.worker import RenderJob, ping, render_chunk
 
 TINY = RenderSettings(width=64, height=64, fps=10, speed=1.0, workers=1, chunk=3)
 
@@ -130,3 +147,93 @@ def test_simplify_straight_path_and_tolerance():
     approx = np.interp(wiggle[:, 0], wiggle[keep, 0], wiggle[keep, 1])
     assert np.abs(approx - wiggle[:, 1]).max() <= 1e-3 + 1e-12
     assert simplify(wiggle, tolerance=1e-6, max_vertices=20).size <= 20
+
+
+# Every camera: raw frames (no video compression) of a short closed-loop run. 320x240 keeps
+# the hull ~50 px in the overview camera 30 m above the seabed.
+CAMERA_VIEW = RenderSettings(width=320, height=240, fps=2, speed=1.0, workers=1, chunk=5)
+HULL_MIN_PX = 20  # pixels of hull colour required in every frame
+HULL_CHROMA_TOL = 0.1  # distance of r, g, b / (r + g + b) from the hull's
+DARK_LEVEL = 10  # a pixel whose channels are all below this is black
+
+
+def hull_rgb() -> np.ndarray:
+    """The hull's colour (0..1) as the MJCF scene gives it: its material's, else its own."""
+    model = load_model()
+    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, HULL_NAME)
+    mid = model.geom_matid[gid]
+    return np.array((model.mat_rgba[mid] if mid >= 0 else model.geom_rgba[gid])[:3], float)
+
+
+def hull_pixels(frame: np.ndarray, rgb: np.ndarray) -> int:
+    """Pixels of ``frame`` (uint8) with the hull's hue: chromaticity within
+    HULL_CHROMA_TOL of ``rgb``'s and at least 30 % of its brightness (shading varies)."""
+    p = frame.reshape(-1, 3).astype(float) / 255.0
+    total = p.sum(axis=1)
+    chroma = p / np.maximum(total, 1e-9)[:, None]
+    near = np.linalg.norm(chroma - rgb / rgb.sum(), axis=1) < HULL_CHROMA_TOL
+    return int(np.count_nonzero(near & (total > 0.3 * rgb.sum())))
+
+
+@pytest.fixture(scope="module")
+def render_process():
+    """One render process started like VideoRenderer's (spawned with the GL backend)."""
+    backend = _backend_or_skip()
+    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        with backend_environment(backend):
+            pool.submit(ping).result()
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+@pytest.fixture(scope="module")
+def short_run() -> Result:
+    return simulate("hybrid", "analytic", duration=2.0)
+
+
+def test_hull_colour_is_told_from_the_seabed():
+    rgb = hull_rgb()
+    hull = np.full((4, 4, 3), np.round(255 * rgb * 0.8), np.uint8)  # a shaded hull
+    assert hull_pixels(hull, rgb) == 16
+    for floor in (SEABED_RGBA, GRID_RGBA):  # the seabed and its grid: as given, lit brighter
+        assert hull_pixels(np.full((4, 4, 3), np.round(255 * floor[:3]), np.uint8), rgb) == 0
+        assert hull_pixels(np.full((4, 4, 3), np.round(200 * floor[:3] / floor[:3].max()),
+                                   np.uint8), rgb) == 0
+    assert hull_pixels(np.zeros((4, 4, 3), np.uint8), rgb) == 0
+
+
+@pytest.mark.parametrize("camera", CAMERAS)
+def test_every_camera_shows_the_vehicle(camera, render_process, short_run):
+    settings = CAMERA_VIEW.replace(camera=camera)
+    job = RenderJob(make_tracks([short_run], settings), settings)
+    assert job.n_frames == 5  # t = 0, 0.5, ..., 2 s
+    frames = render_process.submit(render_chunk, job, 0, job.n_frames).result()
+    assert frames.shape == (5, 240, 320, 3)
+    rgb = hull_rgb()
+    for k, frame in enumerate(frames):
+        dark = np.count_nonzero(frame.max(axis=2) < DARK_LEVEL) / (frame.size // 3)
+        assert dark < 0.5 and frame.mean() > 40.0, (
+            f"camera {camera!r}, frame {k}: {dark:.0%} black, mean level {frame.mean():.1f}")
+        n = hull_pixels(frame, rgb)
+        assert n >= HULL_MIN_PX, f"camera {camera!r}, frame {k}: {n} hull pixels"
+
+
+def test_vehicle_out_of_view_has_no_hull_pixels(render_process, short_run):
+    """The hull count sees the vehicle, not the scene: far from the overview camera's
+    field (the path is within 10 m of the origin) it is 0."""
+    settings = CAMERA_VIEW.replace(camera="overview")
+    far = dataclasses.replace(short_run, eta=short_run.eta + np.array([100.0, 100.0, 0.0]))
+    job = RenderJob(make_tracks([far], settings), settings)
+    frames = render_process.submit(render_chunk, job, 0, 1).result()
+    assert hull_pixels(frames[0], hull_rgb()) == 0
+    assert frames[0].mean() > 40.0
+
+
+def test_camera_missing_from_the_model_is_a_render_error(render_process, short_run):
+    settings = CAMERA_VIEW.replace(camera="overview")
+    job = RenderJob(make_tracks([short_run], settings), settings, str(VEHICLE_MODEL))
+    with pytest.raises(RenderError, match=r"has no camera named 'overview' \(its cameras: "
+                                          r"'chase'\)"):
+        render_process.submit(render_chunk, job, 0, 1).result()

@@ -17,7 +17,8 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from auv_mujoco.mujoco.model import load_model, resolve_ids
+from auv_mujoco.errors import RenderError
+from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
 from auv_mujoco.render.polyline import simplify
 from auv_mujoco.render.settings import RenderSettings
 
@@ -139,6 +140,7 @@ class FrameRenderer:
         w, h = settings.width, settings.height
         self.model = load_model(model_path)
         self.ids = resolve_ids(self.model)
+        self.camera = self._camera(model_path)
         self.seabed_z = _plain_seabed(self.model)
         vis = self.model.vis
         vis.global_.offwidth, vis.global_.offheight = w * n_panes, h
@@ -155,12 +157,13 @@ class FrameRenderer:
                                      + n_grid + 16)
         self.option = mujoco.MjvOption()
         self.option.sitegroup[_MARKER_GROUP] = 0
-        self.camera = self._camera()
         self.viewports = [mujoco.MjrRect(i * w, 0, w, h) for i in range(n_panes)]
         self.full = mujoco.MjrRect(0, 0, w * n_panes, h)
         self._rgb = np.empty((h, w * n_panes, 3), np.uint8)
 
-    def _camera(self) -> mujoco.MjvCamera:
+    def _camera(self, model_path) -> mujoco.MjvCamera:
+        """The tracking camera, or the model's camera named ``settings.camera`` (a
+        :class:`RenderError` if the model has none of that name)."""
         cam, s = mujoco.MjvCamera(), self.settings
         if s.camera == "track":
             cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
@@ -170,13 +173,22 @@ class FrameRenderer:
         else:
             cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
             cam.fixedcamid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, s.camera)
+            if cam.fixedcamid < 0:
+                names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_CAMERA, i)
+                         for i in range(self.model.ncam)]
+                raise RenderError(f"the model {model_path or DEFAULT_MODEL} has no camera named "
+                                  f"{s.camera!r} (its cameras: "
+                                  f"{', '.join(map(repr, names)) or 'none'})")
         return cam
 
     def _scene_for(self, track: Track, k: int) -> None:
         for i, adr in enumerate(self.ids.qpos):
             self.data.qpos[adr] = track.eta[k, i]
-        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_kinematics(self.model, self.data)  # bodies, geoms, sites; not cameras
         mujoco.mj_comPos(self.model, self.data)  # subtree_com, which the tracking camera uses
+        # Poses of the model's cameras (cam_xpos, cam_xmat), which a fixed MjvCamera
+        # views from; after mj_comPos, since "trackcom" cameras follow subtree_com.
+        mujoco.mj_camlight(self.model, self.data)
         mujoco.mjv_updateScene(self.model, self.data, self.option, None, self.camera,
                                mujoco.mjtCatBit.mjCAT_ALL, self.scene)
         flags = self.scene.flags
