@@ -10,13 +10,14 @@ import numpy as np
 
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
-from auv_mujoco.engines import make_engine
-from auv_mujoco.errors import ConfigError, DivergenceError
+from auv_mujoco.engines import ENGINES, make_engine
+from auv_mujoco.errors import ConfigError, DivergenceError, short_repr
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.validation import check_path
 from auv_mujoco.versions import config_hash, versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
@@ -47,8 +48,26 @@ def check_state(scenario: Scenario, n: int, t: float, eta, nu) -> None:
             raise DivergenceError(t, n, name, float(value), f"|{name}| > limit {bound:g}")
 
 
+def _check_arguments(engine, params, gains, options: dict) -> None:
+    """Types :func:`simulate` needs before anything is built (values: the dataclasses)."""
+    if not isinstance(engine, str):
+        raise ConfigError("engine", engine, "one of " + ", ".join(map(repr, ENGINES)))
+    if params is not None and not isinstance(params, AUVParams):
+        raise ConfigError("params", params, "None or an AUVParams, e.g. AUVParams(mass=200.0)")
+    if gains is not None and not isinstance(gains, ControllerGains):
+        raise ConfigError("gains", gains,
+                          "None or a ControllerGains, e.g. ControllerGains(alpha=5.0)")
+    for key, value in options.items():
+        if key.endswith("_path") and value is not None:
+            check_path(key, value)
+
+
 def _check_tau(n: int, t: float, tau) -> np.ndarray:
-    tau = np.asarray(tau, dtype=float)
+    try:
+        tau = np.asarray(tau, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError("controller", f"returned {short_repr(tau, 60)}",
+                          "tau of 3 real numbers, shape (3,)") from None
     if tau.shape != (3,):
         raise ConfigError("controller", f"returned shape {tau.shape}", "tau of shape (3,)")
     if not np.all(np.isfinite(tau)):
@@ -74,6 +93,7 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
     :mod:`auv_mujoco.compiled` when it supports the case), True (required) or False
     (the pure-numpy reference loop).
     """
+    _check_arguments(engine, params, gains, options)
     g_opts, s_opts, e_opts = split_options(options)
     scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
     params = AUVParams() if params is None else params
@@ -96,7 +116,8 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
 
     loop = _choose_loop(compiled, ctrl if isinstance(controller, str) else None, plant_engine)
     start = time.perf_counter()
-    t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E)
+    with plant_engine.session():
+        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E)
     wall = time.perf_counter() - start
 
     metadata = {

@@ -11,7 +11,7 @@ from auv_mujoco.compiled import mujoco_loop, unsupported_reason  # noqa: E402
 from auv_mujoco.controllers import ControllerGains, make_controller  # noqa: E402
 from auv_mujoco.engines import make_engine  # noqa: E402
 from auv_mujoco.fractional import FastGL  # noqa: E402
-from auv_mujoco.mujoco import compiled as mj_compiled  # noqa: E402
+from auv_mujoco.mujoco import capi  # noqa: E402
 from auv_mujoco.params import AUVParams  # noqa: E402
 from auv_mujoco.reference import make_reference  # noqa: E402
 
@@ -37,8 +37,8 @@ def _run(controller, compiled, **options):
 
 
 def _callback_state():
-    """What a run must leave as it found: the bindings' record and the raw C global."""
-    return mujoco.get_mjcb_passive(), mj_compiled.raw_slot().value
+    """What a run must leave as it found: the callback, the handler, no vehicle active."""
+    return mujoco.get_mjcb_passive(), mujoco.get_mju_user_warning(), capi.active_vehicles()
 
 
 @pytest.mark.parametrize("controller, options", CASES)

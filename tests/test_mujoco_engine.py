@@ -13,6 +13,7 @@ import pytest
 from auv_mujoco import AUVParams, ConfigError, DivergenceError, simulate
 from auv_mujoco.engines import ENGINES, MujocoEngine
 from auv_mujoco.engines.analytic import AnalyticEngine
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.comparison import OpenLoopProfile, compare
 
 DT = 1e-3
@@ -109,11 +110,10 @@ def test_state_reads_mujoco_state_and_matches_sensors():
 
 
 def test_callback_is_restored_and_other_models_untouched():
+    """A C callback set by other code keeps serving other models while ours step, and is
+    restored after; a Python one is refused with a clear error (it cannot be shared)."""
     calls = []
-
-    def sentinel(model, data):
-        calls.append(data)
-
+    sentinel = capi.HOOK(lambda model, data: calls.append(data))
     other = mujoco.MjModel.from_xml_string(
         "<mujoco><worldbody><body><joint name='h' type='slide' damping='2'/>"
         "<geom size='.1'/></body></worldbody></mujoco>")
@@ -121,16 +121,27 @@ def test_callback_is_restored_and_other_models_untouched():
     other_data.qvel[0] = 1.0
     for kind in ("compiled", "python"):
         e = _engine(passive=kind)
+        calls.clear()
         mujoco.set_mjcb_passive(sentinel)
         try:
             e.step(np.ones(3), np.ones(3))
             assert mujoco.get_mjcb_passive() is sentinel and calls == []
             with e.forces.installed():
-                mujoco.mj_forward(other, other_data)  # ours is installed, for our data only
+                assert mujoco.get_mjcb_passive() is not sentinel
+                mujoco.mj_forward(other, other_data)  # not ours: the earlier callback
+            assert calls == [capi.address(other_data)]
             assert mujoco.get_mjcb_passive() is sentinel
         finally:
             mujoco.set_mjcb_passive(None)
         np.testing.assert_array_equal(other_data.qfrc_passive, [-2.0])
+    mujoco.set_mjcb_passive(lambda model, data: None)
+    try:
+        with pytest.raises(RuntimeError, match="mjcb_passive is set to a Python callback "
+                           "by other code"):
+            e.step(np.ones(3), np.ones(3))
+    finally:
+        mujoco.set_mjcb_passive(None)
+    assert capi.active_vehicles() == 0
 
 
 def test_interleaved_engines_each_keep_their_own_terms():
@@ -195,22 +206,26 @@ def test_other_integrators_run_but_only_rk4_is_exact():
     assert 1e-9 < dev_euler.max() < 1e-2
 
 
-def test_raw_callback_slot_is_mujocos_global_and_is_restored():
-    from auv_mujoco.mujoco import compiled
-
-    slot = compiled.raw_slot()
-    assert slot is not None  # verified against the bindings on this install
+def test_callback_is_installed_once_per_run_and_restored():
+    """Inside a run's session the callback stays installed (no per-step swap) and the
+    warning handler is ours; after it both are what they were, and no row is held."""
     e = _engine()
-    assert e.forces._raw_slot is slot
-    before = slot.value
-    e.step(np.ones(3), np.zeros(3))
-    assert slot.value == before and mujoco.get_mjcb_passive() is None
-    # the bindings' setter path (fallback) gives the very same trajectory
-    f = _engine()
-    f.forces._raw_slot = None
-    g = _engine()
+    before = mujoco.get_mjcb_passive(), mujoco.get_mju_user_warning()
+    with e.session():
+        installed = mujoco.get_mjcb_passive()
+        assert installed is not None and capi.active_vehicles() == 1
+        for _ in range(3):
+            e.step(np.ones(3), np.zeros(3))
+            assert mujoco.get_mjcb_passive() is installed
+        assert mujoco.get_mju_user_warning() is not None
+    assert (mujoco.get_mjcb_passive(), mujoco.get_mju_user_warning()) == before
+    assert capi.active_vehicles() == 0
+    # stepping inside a session or step by step (own session per step): same numbers
+    f, g = _engine(), _engine()
+    with f.session():
+        for _ in range(100):
+            f.step(np.array([5.0, 3.0, 1.0]), np.array([0.1, 0.2, 0.3]))
     for _ in range(100):
-        f.step(np.array([5.0, 3.0, 1.0]), np.array([0.1, 0.2, 0.3]))
         g.step(np.array([5.0, 3.0, 1.0]), np.array([0.1, 0.2, 0.3]))
     np.testing.assert_array_equal(np.concatenate(f.state()), np.concatenate(g.state()))
 

@@ -9,8 +9,9 @@ disturbance E of the passive terms (``PassiveForces.coefficients``), and calls l
 own C ``mj_step(const mjModel*, mjData*)`` through its address (the very function the
 bindings' ``mujoco.mj_step`` wraps, so the plant is bit for bit the pure loop's).
 
-Around the whole run the compiled ``mjcb_passive`` is installed with
-``PassiveForces.installed()`` (restored on any exception, KeyboardInterrupt included);
+Around the whole run the engine's ``session()`` registers the vehicle with the compiled
+``mjcb_passive`` of :mod:`~auv_mujoco.mujoco.capi` (released on any exception,
+KeyboardInterrupt included);
 between kernel calls Python commits FastGL's block updates, as in
 :mod:`~auv_mujoco.compiled.loop`.
 
@@ -35,15 +36,12 @@ of the cache key (numba itself only watches the file that defines a function).
 
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import math
 from pathlib import Path
 
 import numpy as np
-from llvmlite import ir
-from numba import njit, types
-from numba.extending import intrinsic
+from numba import njit
 
 from auv_mujoco.compiled import kernels as K
 from auv_mujoco.compiled.loop import (
@@ -56,11 +54,11 @@ from auv_mujoco.compiled.loop import (
     vehicle_array,
 )
 from auv_mujoco.compiled.registry import REFERENCES
-from auv_mujoco.mujoco import compiled as mj_compiled
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
 from auv_mujoco.scenario import Scenario
 
-__all__ = ["STATUS_MUJOCO", "mj_step_address", "run_loop", "run_mujoco_steps"]
+__all__ = ["STATUS_MUJOCO", "run_loop", "run_mujoco_steps"]
 
 # Integer layout "io": the C function, the structs, and where the vehicle lives in them.
 (IO_STEP, IO_MODEL, IO_DATA, IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_AX, IO_AY,
@@ -71,24 +69,7 @@ CLOCK_PREV, CLOCK_NOW, CLOCK_H = range(3)
 STATUS_MUJOCO = 3  # after kernels.STATUS_OK / STATE / TAU: MuJoCo raised a warning
 
 
-def mj_step_address() -> int:
-    """Machine address of libmujoco's ``mj_step`` (the bindings' own library)."""
-    return int(ctypes.cast(mj_compiled.library().mj_step, ctypes.c_void_p).value)
-
-
-@intrinsic
-def _call_mj_step(typingctx, function, model, data):
-    """``((void (*)(const mjModel*, mjData*)) function)(model, data)``; addresses int64."""
-
-    def codegen(context, builder, signature, args):
-        pointer = ir.IntType(8).as_pointer()
-        fn_type = ir.FunctionType(ir.VoidType(), [pointer, pointer])
-        fn = builder.inttoptr(args[0], fn_type.as_pointer())
-        builder.call(fn, [builder.inttoptr(args[1], pointer),
-                          builder.inttoptr(args[2], pointer)])
-        return context.get_dummy_value()
-
-    return types.void(types.int64, types.int64, types.int64), codegen
+_call_mj_step = capi.c_call()  # ((void (*)(mjModel*, mjData*)) io[IO_STEP])(model, data)
 
 
 @njit(cache=True, inline="always")
@@ -167,7 +148,8 @@ run_mujoco_steps = _build(_kernels_key())
 
 def _io_array(engine) -> np.ndarray:
     ids = engine.ids
-    return np.array([mj_step_address(), engine.model._address, engine.data._address,
+    return np.array([capi.mj_step_address(), capi.address(engine.model),
+                     capi.address(engine.data),
                      *ids.qpos, *ids.dof, *ids.actuators, DISTURBANCE.start], dtype=np.int64)
 
 
@@ -213,6 +195,6 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
             _raise_failed_check(status, bad, scenario, t, eta, nu, tau)
         _check_block(plant_engine, clock, min(stop, n_steps) > n)
 
-    with plant_engine.forces.installed():
+    with plant_engine.session():
         run_blocks(n_steps, block, gls, run_block)
     return t, eta, nu, tau

@@ -32,15 +32,12 @@ def loop_module(plant_engine) -> str | None:
 
 def _mujoco_reason(engine) -> str | None:
     """Why the MuJoCo loop cannot step ``engine`` in compiled code (None if it can)."""
-    from auv_mujoco.mujoco import compiled as mujoco_compiled
+    from auv_mujoco.mujoco import capi
 
     if engine.forces.kind != "compiled":
         return f"passive={engine.forces.kind!r}: the compiled loop needs the compiled " \
                "callback (passive='compiled' or 'auto')"
-    lib = mujoco_compiled.library()
-    if lib is None or not hasattr(lib, "mj_step") or mujoco_compiled.raw_slot() is None:
-        return "libmujoco's mj_step and mjcb_passive could not be located and verified"
-    return None
+    return capi.unavailable_reason()
 
 
 def available() -> bool:

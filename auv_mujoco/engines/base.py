@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
@@ -35,6 +37,11 @@ class Engine:
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
+
+    def session(self):
+        """Context around a whole run: engines holding process-wide resources (MuJoCo's
+        callbacks) take them once here instead of at every step."""
+        return contextlib.nullcontext(self)
 
     def step(self, tau: np.ndarray, disturbance: np.ndarray) -> None:
         """Advance one step of ``dt`` with body-frame ``tau`` and ``E`` held."""

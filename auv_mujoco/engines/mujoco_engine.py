@@ -16,7 +16,7 @@ model), ``model_path`` (an MJCF with the vehicle's named elements; default
 
 from __future__ import annotations
 
-import logging
+import contextlib
 import math
 from pathlib import Path
 
@@ -25,6 +25,7 @@ import numpy as np
 
 from auv_mujoco.engines.base import Engine, register_engine
 from auv_mujoco.errors import ConfigError, DivergenceError
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE, HYDRODYNAMICS, FluidHull, configure
 from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
 from auv_mujoco.mujoco.passive import CALLBACKS, PassiveForces
@@ -40,17 +41,6 @@ INTEGRATORS = {
 }
 _DEFAULTS = {"hydrodynamics": "table1", "model_path": None, "integrator": "RK4",
              "passive": "auto", "fluid_hull": None}
-_log = logging.getLogger("auv_mujoco.mujoco")
-_last_warning: list[str] = [""]
-
-
-def _on_mujoco_warning(text: str) -> None:
-    """MuJoCo's warning handler while engines exist: keep the text for the error the
-    engine raises (any warning ends a run) and log it, instead of MuJoCo printing it."""
-    _last_warning[0] = " ".join(text.split())
-    _log.info("MuJoCo: %s", _last_warning[0])
-
-
 _WARNINGS = tuple(w for name, w in mujoco.mjtWarning.__members__.items()
                   if name != "mjNWARNING")
 _BAD_NAMES = {"BADQPOS", "BADQVEL", "BADQACC", "BADCTRL"}
@@ -94,12 +84,22 @@ class MujocoEngine(Engine):
         self._qpos, self._qvel = self.data.qpos, self.data.qvel  # views, fixed buffers
         self._qpos_adr = self.ids.qpos
         self._dof_adr = self.ids.dof
-        self._mj_step = self.forces.step  # hot path: mj_step with the callback installed
         self._t_prev = 0.0
+        self._sessions = 0
         # Live view of MuJoCo's warning counters: it ignores a bad ctrl and resets mjData
         # on a bad qpos/qvel/qacc with a warning only, so any warning ends the run.
         self._warnings = self.data.warning.number
-        mujoco.set_mju_user_warning(_on_mujoco_warning)
+
+    @contextlib.contextmanager
+    def session(self):
+        """A run: our passive terms registered and MuJoCo's warnings captured once for
+        the whole block (re-entrant; ``step``/``forward`` outside one open their own)."""
+        with capi.warnings_captured(), self.forces.installed():
+            self._sessions += 1
+            try:
+                yield self
+            finally:
+                self._sessions -= 1
 
     def reset(self, eta0, nu0) -> None:
         """Start from earth-frame pose ``eta0`` and body-frame velocity ``nu0``."""
@@ -115,7 +115,7 @@ class MujocoEngine(Engine):
             self.data.qpos[self._qpos_adr[k]] = eta0[k]
             self.data.qvel[self._dof_adr[k]] = w[k]
         self.apply((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-        self.forces.forward(self.model)
+        self.forward()
         self._t_prev = self.data.time
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -139,7 +139,11 @@ class MujocoEngine(Engine):
     def step(self, tau, disturbance) -> None:
         """One ``mj_step`` of ``dt`` with ``tau`` (actuators) and ``E`` (applied) held."""
         self.apply(tau, disturbance)
-        self._mj_step(self.model)
+        if self._sessions:
+            self.forces.step(self.model)
+        else:
+            with self.session():
+                self.forces.step(self.model)
         self.check_step(self._t_prev)
 
     def check_step(self, t_prev: float) -> None:
@@ -154,7 +158,8 @@ class MujocoEngine(Engine):
 
     def forward(self) -> None:
         """``mj_forward`` with the applied terms (fresh sensors, qacc, render state)."""
-        self.forces.forward(self.model)
+        with self.session():
+            self.forces.forward(self.model)
 
     def _raise_bad_state(self):
         """MuJoCo resets mjData on a bad state and ignores a bad ctrl, with a warning
@@ -164,8 +169,8 @@ class MujocoEngine(Engine):
         step = int(round(self._t_prev / self.dt))
         reason = "MuJoCo warning" + (": it discarded a non-finite or huge value"
                                      if set(names) & _BAD_NAMES else "")
-        if _last_warning[0]:
-            reason += f": {_last_warning[0]}"
+        if capi.last_warning():
+            reason += f": {capi.last_warning()}"
         raise DivergenceError(self._t_prev, step, "/".join(names) or "state", float("nan"),
                               reason)
 

@@ -2,8 +2,9 @@
 
 ``model`` loads ``models/*.xml`` and resolves elements by name; ``hydrodynamics``
 splits Table 1 into native MuJoCo terms and applied ones (``table1``) or sets
-MuJoCo's fluid medium (``fluid``); ``passive`` and ``compiled`` apply the terms as
-``mjcb_passive``; ``fluid`` and ``calibration`` measure and fit the fluid model.
+MuJoCo's fluid medium (``fluid``); ``passive`` applies the terms as ``mjcb_passive``
+through ``capi`` (all of MuJoCo's process-wide C state, in one module); ``fluid`` and
+``calibration`` measure and fit the fluid model.
 """
 
 from auv_mujoco.mujoco.hydrodynamics import (

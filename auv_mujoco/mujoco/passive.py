@@ -1,4 +1,4 @@
-"""The applied hydrodynamic terms as MuJoCo's ``mjcb_passive``, set only around our steps.
+"""The applied hydrodynamic terms as MuJoCo's ``mjcb_passive``, one vehicle's view of it.
 
 MuJoCo calls ``mjcb_passive`` inside ``mj_passive`` at every evaluation of the
 dynamics, i.e. at each of RK4's four stages, after the native passive forces (joint
@@ -6,10 +6,11 @@ damping, fluid forces) and before the accelerations; the callback *adds* to
 ``qfrc_passive``. That is what makes the applied terms exact under RK4: they are
 functions of the stage state, like the analytic right-hand side.
 
-``mjcb_passive`` is one process-global pointer. :class:`PassiveForces` installs its
-callback only for the duration of its own ``mj_step``/``mj_forward`` and restores
-whatever was there before, and its callback leaves any other mjData untouched, so
-other models in the process (dm_control suites, renderers) are not affected.
+``mjcb_passive`` is one process-global pointer; :mod:`capi` owns it and routes each
+mjData to its own vehicle, so any number of vehicles may step at once in threads of
+one process. :meth:`PassiveForces.installed` (re-entrant) registers this vehicle for
+the duration of a block: a run enters it once, a lone ``step``/``forward`` per call.
+An engine and its PassiveForces belong to one thread at a time.
 """
 
 from __future__ import annotations
@@ -20,43 +21,30 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco import compiled
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import COEF_NAMES, DISTURBANCE, applied_force
 from auv_mujoco.mujoco.model import VehicleIds
 
 __all__ = ["CALLBACKS", "PassiveForces", "resolve_kind"]
 
 CALLBACKS = ("auto", "compiled", "python")
-_F64 = 8  # bytes per mjtNum
-
-
-def _numba_available() -> bool:
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def resolve_kind(kind: str) -> str:
-    """``"auto"`` -> ``"compiled"`` when numba is importable, else ``"python"``."""
+    """``"auto"`` -> ``"compiled"``; ``"python"`` evaluates the terms in Python (called
+    from the compiled callback, which routes every mjData; numba is required)."""
     if kind not in CALLBACKS:
         raise ConfigError("passive", kind, "one of " + ", ".join(map(repr, CALLBACKS)))
-    if kind == "auto":
-        return "compiled" if _numba_available() else "python"
-    if kind == "compiled" and not _numba_available():
-        raise ConfigError("passive", kind, "'python' or 'auto' (numba is not installed; "
-                          "pip install numba for the compiled callback)")
-    return kind
+    return "compiled" if kind == "auto" else kind
 
 
 class PassiveForces:
     """Applied terms (``coefficients``, laid out as ``COEF_NAMES``) for one mjData.
 
-    ``kind="compiled"`` uses the numba cfunc of :mod:`compiled` (no Python per stage);
-    ``"python"`` the reference implementation :func:`applied_force` (about 3x slower
-    stepping, kept to cross-check the compiled one); ``"auto"`` the compiled one when
-    numba is importable. ``kind`` holds the resolved choice.
+    ``kind="compiled"`` (or ``"auto"``) uses the terms compiled into the callback of
+    :mod:`capi` (no Python per stage); ``"python"`` the reference implementation
+    :func:`applied_force`, called per stage (about 3x slower stepping, kept to
+    cross-check the compiled one). ``kind`` holds the resolved choice.
     """
 
     def __init__(self, data: mujoco.MjData, ids: VehicleIds, coefficients: np.ndarray,
@@ -68,75 +56,77 @@ class PassiveForces:
         if self.coefficients.shape != (len(COEF_NAMES),):
             raise ConfigError("coefficients", f"shape {self.coefficients.shape}",
                               f"a vector of {len(COEF_NAMES)} ({', '.join(COEF_NAMES)})")
-        self._address = int(data._address)
+        self.data_address = capi.address(data)
         qpos, qvel, qfrc = (int(a.ctypes.data) for a in (data.qpos, data.qvel,
                                                           data.qfrc_passive))
+        f64 = data.qpos.itemsize
         dx, dy, dyaw = ids.dof
-        self._pointers = (qpos + _F64 * ids.qpos[2],
-                          qvel + _F64 * dx, qvel + _F64 * dy, qvel + _F64 * dyaw,
-                          qfrc + _F64 * dx, qfrc + _F64 * dy, qfrc + _F64 * dyaw,
+        self._pointers = (qpos + f64 * ids.qpos[2],
+                          qvel + f64 * dx, qvel + f64 * dy, qvel + f64 * dyaw,
+                          qfrc + f64 * dx, qfrc + f64 * dy, qfrc + f64 * dyaw,
                           int(self.coefficients.ctypes.data))
-        if self.kind == "compiled":
-            self.callback = compiled.passive_pointer()
-            self._raw_slot, self._raw_address = compiled.raw_slot(), compiled.passive_address()
-        else:
-            self.callback, self._raw_slot, self._raw_address = self._python, None, None
+        self._depth = 0
+        self._session = None
+        self._hook = capi.HOOK(self._python_hook) if self.kind == "python" else None
+        self._hook_error: BaseException | None = None
 
     def set_disturbance(self, disturbance) -> None:
         """Hold the body-frame disturbance E [N, N, N m] over the next step."""
         self.coefficients[DISTURBANCE] = disturbance
 
-    def _python(self, model, data) -> None:
-        if data is not self.data:
-            return
-        ix, iy, iyaw = self.ids.dof
-        qvel = data.qvel
-        f = applied_force(self.coefficients, data.qpos[self.ids.qpos[2]],
-                          qvel[ix], qvel[iy], qvel[iyaw])
-        data.qfrc_passive[ix] += f[0]
-        data.qfrc_passive[iy] += f[1]
-        data.qfrc_passive[iyaw] += f[2]
+    def _python_hook(self, model_address: int, data_address: int) -> None:
+        """Called by the compiled callback for this mjData only; an exception (Ctrl-C
+        included) cannot cross MuJoCo's C frames, so it is kept for :meth:`_reraise`."""
+        try:
+            data = self.data
+            ix, iy, iyaw = self.ids.dof
+            qvel = data.qvel
+            f = applied_force(self.coefficients, data.qpos[self.ids.qpos[2]],
+                              qvel[ix], qvel[iy], qvel[iyaw])
+            data.qfrc_passive[ix] += f[0]
+            data.qfrc_passive[iy] += f[1]
+            data.qfrc_passive[iyaw] += f[2]
+        except BaseException as exc:  # noqa: BLE001 - re-raised after the step
+            if self._hook_error is None:
+                self._hook_error = exc
 
-    def _bind(self) -> None:
-        if self.kind == "compiled" and compiled.bound_owner() is not self:
-            compiled.bind(self, self._address, self._pointers)
+    def _reraise(self) -> None:
+        if self._hook_error is not None:
+            exc, self._hook_error = self._hook_error, None
+            raise exc
+
+    @property
+    def active(self) -> bool:
+        """True inside :meth:`installed`."""
+        return self._depth > 0
 
     @contextlib.contextmanager
     def installed(self):
-        """Context in which MuJoCo calls our callback; the previous one is restored."""
-        self._bind()
-        previous = mujoco.get_mjcb_passive()
-        mujoco.set_mjcb_passive(self.callback)
+        """Context in which MuJoCo applies our terms to this mjData (re-entrant)."""
+        if self._depth == 0:
+            session = capi.passive_hook(self.data_address, self, self._pointers, self._hook)
+            session.__enter__()
+            self._session = session
+        self._depth += 1
         try:
             yield self
         finally:
-            mujoco.set_mjcb_passive(previous)
+            self._depth -= 1
+            if self._depth == 0:
+                session, self._session = self._session, None
+                session.__exit__(None, None, None)
 
     def step(self, model: mujoco.MjModel) -> None:
-        """``mj_step`` with the callback installed (the hot path, no context manager).
-
-        The compiled callback is swapped in and out through the raw C global when
-        :func:`compiled.raw_slot` verified it (the previous raw value is put back, so
-        the bindings' own record stays true); otherwise through the bindings.
-        """
-        self._bind()
-        slot = self._raw_slot
-        if slot is not None:
-            previous = slot.value
-            slot.value = self._raw_address
-            try:
-                mujoco.mj_step(model, self.data)
-            finally:
-                slot.value = previous
-            return
-        previous = mujoco.get_mjcb_passive()
-        mujoco.set_mjcb_passive(self.callback)
-        try:
+        """``mj_step`` with our terms (the hot path inside :meth:`installed`)."""
+        if self._depth:
             mujoco.mj_step(model, self.data)
-        finally:
-            mujoco.set_mjcb_passive(previous)
+        else:
+            with self.installed():
+                mujoco.mj_step(model, self.data)
+        self._reraise()
 
     def forward(self, model: mujoco.MjModel) -> None:
-        """``mj_forward`` with the callback installed (sensors, qacc, rendering)."""
+        """``mj_forward`` with our terms (sensors, qacc, rendering)."""
         with self.installed():
             mujoco.mj_forward(model, self.data)
+        self._reraise()
