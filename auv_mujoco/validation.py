@@ -1,27 +1,59 @@
-"""Small validators shared by the frozen configuration dataclasses."""
+"""Small validators shared by the frozen configuration dataclasses.
+
+A number may be a Python or numpy scalar (``np.int64(3)``, ``np.float32(0.5)``, a 0-d
+array); a vector a sequence or a 1-d numpy array. Booleans are not numbers here.
+"""
 
 from __future__ import annotations
 
 import math
+import numbers
+import os
 from collections.abc import Iterable, Sequence
+
+import numpy as np
 
 from auv_mujoco.errors import ConfigError
 
 __all__ = [
+    "MAX_NESTING",
     "check_choice",
     "check_finite",
     "check_int",
     "check_negative",
+    "check_nesting",
+    "check_path",
     "check_positive",
     "check_range",
     "check_vector",
+    "nesting_depth",
 ]
+
+MAX_NESTING = 16  # configuration values nest far less (a table of lists of vectors)
+
+
+def _scalar(value: object) -> object:
+    """A 0-d numeric array as its Python scalar; anything else unchanged."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        return value.item()
+    return value
+
+
+def _shown(value: object) -> object:
+    """What an error echoes: an array by its shape and dtype (its repr spans lines)."""
+    if isinstance(value, np.ndarray):
+        return f"array(shape={value.shape}, dtype={value.dtype})"
+    return value
 
 
 def _as_float(field: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(field, value, "a real number")
-    return float(value)
+    x = _scalar(value)
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real):
+        raise ConfigError(field, _shown(value), "a real number")
+    try:
+        return float(x)
+    except (OverflowError, TypeError, ValueError):  # an int too large for a float
+        raise ConfigError(field, value, "a finite real number") from None
 
 
 def check_finite(field: str, value: object) -> float:
@@ -61,30 +93,75 @@ def check_range(field: str, value: object, lo: float, hi: float, *,
 
 
 def check_int(field: str, value: object, *, minimum: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ConfigError(field, value, "an integer")
-    if minimum is not None and value < minimum:
+    """An integer (Python or numpy; not a bool, not a float such as 3.0) as an int."""
+    x = _scalar(value)
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral):
+        raise ConfigError(field, _shown(value), "an integer")
+    x = int(x)
+    if minimum is not None and x < minimum:
         raise ConfigError(field, value, f"an integer >= {minimum}")
-    return int(value)
+    return x
 
 
 def check_choice(field: str, value: object, choices: Iterable[str]) -> str:
+    """One of the (string) ``choices``."""
     choices = tuple(choices)
-    if value not in choices:
-        raise ConfigError(field, value, "one of " + ", ".join(repr(c) for c in choices))
+    if not isinstance(value, str) or value not in choices:
+        raise ConfigError(field, _shown(value), "one of " + ", ".join(repr(c) for c in choices))
     return str(value)
 
 
 def check_vector(field: str, value: object, length: int, *,
                  positive: bool = False, allow_zero: bool = True) -> tuple[float, ...]:
-    """A fixed-length tuple of finite floats (e.g. a diagonal gain matrix)."""
-    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
-        raise ConfigError(field, value, f"a sequence of {length} numbers")
-    if len(value) != length:
-        raise ConfigError(field, value, f"a sequence of {length} numbers")
+    """A fixed-length tuple of finite floats (e.g. a diagonal gain matrix), from a
+    sequence or a 1-d numpy array."""
+    if isinstance(value, np.ndarray):
+        ok = value.ndim == 1
+    else:
+        ok = isinstance(value, Sequence) and not isinstance(value, (str, bytes))
+    if not ok or len(value) != length:
+        raise ConfigError(field, _shown(value), f"a sequence of {length} numbers")
     out = []
     for i, v in enumerate(value):
         name = f"{field}[{i}]"
         out.append(check_positive(name, v, allow_zero=allow_zero) if positive
                    else check_finite(name, v))
     return tuple(out)
+
+
+def check_path(field: str, value: object) -> str | os.PathLike:
+    """A file path: a non-empty string or an ``os.PathLike``."""
+    if isinstance(value, os.PathLike) or (isinstance(value, str) and value.strip()):
+        return value
+    raise ConfigError(field, _shown(value), "a file path (a string)")
+
+
+def nesting_depth(value: object, limit: int) -> int:
+    """How deep lists, tuples and dicts nest in ``value`` (a scalar: 0), counted
+    without recursion and only up to ``limit + 1``: a deeper value is not walked."""
+    deepest = 0
+    stack = [(value, 0)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, dict):
+            children = item.values()
+        elif isinstance(item, (list, tuple)):
+            children = item
+        else:
+            continue
+        depth += 1
+        deepest = max(deepest, depth)
+        if depth > limit:
+            return depth
+        stack.extend((child, depth) for child in children)
+    return deepest
+
+
+def check_nesting(field: str, value: object, limit: int = MAX_NESTING) -> object:
+    """``value`` unchanged, or a ConfigError if its tables/arrays nest deeper than
+    ``limit`` (a value that deep is never a configuration, and would exhaust the
+    recursion of every later step)."""
+    if nesting_depth(value, limit) > limit:
+        raise ConfigError(field, f"<{type(value).__name__} nested deeper than {limit}>",
+                          f"tables and arrays nested at most {limit} deep")
+    return value

@@ -67,11 +67,10 @@ class ControllerGains:
         set_(self, "mu", check_order(self.mu, p + "mu"))
         for name in ("K_s", "K1", "K2", "K3"):
             set_(self, name, check_vector(p + name, getattr(self, name), 2, positive=True))
-        check_choice(p + "surface", self.surface, SURFACES)
-        check_choice(p + "equivalent", self.equivalent, EQUIVALENT_FORMS)
-        check_choice(p + "hybrid_sign", self.hybrid_sign, HYBRID_SIGNS)
-        check_choice(p + "yaw", self.yaw, YAW_MODES)
-        check_choice(p + "switching", self.switching, SWITCHING)
+        for name, choices in (("surface", SURFACES), ("equivalent", EQUIVALENT_FORMS),
+                              ("hybrid_sign", HYBRID_SIGNS), ("yaw", YAW_MODES),
+                              ("switching", SWITCHING)):
+            set_(self, name, check_choice(p + name, getattr(self, name), choices))
         set_(self, "yaw_kp", check_positive(p + "yaw_kp", self.yaw_kp, allow_zero=True))
         set_(self, "yaw_kd", check_positive(p + "yaw_kd", self.yaw_kd, allow_zero=True))
         set_(self, "boundary_layer", check_positive(p + "boundary_layer", self.boundary_layer))
@@ -79,7 +78,8 @@ class ControllerGains:
             set_(self, "saturation", check_vector(p + "saturation", self.saturation, 3,
                                                   positive=True, allow_zero=False))
         if self.memory_window is not None:
-            check_int(p + "memory_window", self.memory_window, minimum=1)
+            set_(self, "memory_window", check_int(p + "memory_window", self.memory_window,
+                                                  minimum=1))
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
