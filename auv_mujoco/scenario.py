@@ -18,6 +18,23 @@ from auv_mujoco.validation import (
 __all__ = ["Scenario"]
 
 MAX_STEPS = 50_000_000
+# duration / dt may miss a whole number by float rounding (100 / 0.001 = 100000.00000000001);
+# a run is a whole number of steps, so anything farther off than this is refused.
+STEP_TOLERANCE = 1e-9
+
+
+def _check_whole_steps(duration: float, dt: float) -> None:
+    """``duration`` must be a whole number of steps of ``dt`` (else the run would end
+    early or late, and its metadata would not say so)."""
+    steps = duration / dt
+    nearest = math.floor(steps + 0.5)
+    if abs(steps - nearest) <= STEP_TOLERANCE * max(1.0, steps):
+        return
+    below, above = math.floor(steps), math.floor(steps) + 1
+    raise ConfigError("Scenario.duration", duration,
+                      f"a whole number of steps of dt={dt:g} s: the nearest are "
+                      f"{below * dt:.10g} s ({below} steps) and {above * dt:.10g} s "
+                      f"({above} steps)")
 
 
 def _check_perturbation(value) -> tuple[tuple[str, float], ...]:
@@ -39,9 +56,10 @@ def _check_perturbation(value) -> tuple[tuple[str, float], ...]:
 class Scenario:
     """One closed-loop run.
 
-    ``duration`` [s] and control/physics step ``dt`` [s] (dt <= duration, at most
-    5e7 steps); ``seed`` of the disturbance generator; ``noise_std`` sigma of the
-    Eq. 33 disturbance [N, N, N m]; ``reference`` a registered path name;
+    ``duration`` [s] and control/physics step ``dt`` [s] (dt <= duration, a whole
+    number of steps up to float rounding, at most 5e7 steps); ``seed`` of the
+    disturbance generator; ``noise_std`` sigma of the Eq. 33 disturbance [N, N, N m];
+    ``reference`` a registered path name;
     ``plant_perturbation`` relative changes of Table 1 parameters in the plant only
     (Eq. 8), as ``((field, change), ...)``; ``eta0`` and ``nu0`` the initial state;
     ``position_limit`` [m] and ``velocity_limit`` [m/s or rad/s] mark a runaway.
@@ -68,6 +86,7 @@ class Scenario:
         if self.duration / self.dt > MAX_STEPS:
             raise ConfigError(p + "duration", self.duration,
                               f"at most {MAX_STEPS:.0e} steps of dt={self.dt:g} s")
+        _check_whole_steps(self.duration, self.dt)
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
         set_(self, "noise_std", check_positive(p + "noise_std", self.noise_std, allow_zero=True))
         check_choice(p + "reference", self.reference, REFERENCES)
