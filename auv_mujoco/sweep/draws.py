@@ -49,18 +49,25 @@ class RandomDraws:
         set_(self, "draws", check_int(p + "draws", self.draws, minimum=1))
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
         noise = self.noise
-        if isinstance(noise, (str, bytes)) or not hasattr(noise, "__len__") or len(noise) != 2:
+        if isinstance(noise, (str, bytes, dict)) or not hasattr(noise, "__len__") \
+                or len(noise) != 2:
             raise ConfigError(p + "noise", noise, "a range [lo, hi] of sigma [N]")
         lo = check_range(p + "noise[0]", noise[0], 0.0, math.inf)
         hi = check_finite(p + "noise[1]", noise[1])
         if hi < lo:
             raise ConfigError(p + "noise[1]", noise[1], f">= noise[0] ({lo:g})")
         set_(self, "noise", (lo, hi))
-        items = self.perturb.items() if isinstance(self.perturb, dict) else self.perturb
+        if isinstance(self.perturb, dict):
+            items = list(self.perturb.items())
+        elif isinstance(self.perturb, (list, tuple)) and all(
+                isinstance(pair, (list, tuple)) and len(pair) == 2 for pair in self.perturb):
+            items = [tuple(pair) for pair in self.perturb]
+        else:
+            raise ConfigError(p + "perturb", self.perturb, "a table {field = r, ...}")
         names = AUVParams.__dataclass_fields__
         ranges = []
-        for name, r in sorted(items):
-            if name not in names:
+        for name, r in sorted(items, key=lambda item: str(item[0])):
+            if not isinstance(name, str) or name not in names:
                 raise ConfigError(p + f"perturb.{name}", r,
                                   "a field of AUVParams: " + ", ".join(names))
             ranges.append((name, check_range(p + f"perturb.{name}", r, 0.0, 1.0,

@@ -20,6 +20,10 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import numbers
+from collections.abc import Sequence
+
+import numpy as np
 
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains
 from auv_mujoco.engines import ENGINES, make_engine
@@ -28,7 +32,13 @@ from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.sweep.config import RunConfig, freeze, pairs
 from auv_mujoco.sweep.draws import RandomDraws
-from auv_mujoco.validation import check_choice, check_finite, check_int, check_positive
+from auv_mujoco.validation import (
+    check_choice,
+    check_finite,
+    check_int,
+    check_path,
+    check_positive,
+)
 
 __all__ = ["SweepSpec"]
 
@@ -60,12 +70,36 @@ def _changed(obj, default, names) -> tuple:
 
 
 def _nonempty(field: str, values) -> tuple:
-    if isinstance(values, (str, bytes, int, float)):
+    """One value or a non-empty list of values, as a tuple."""
+    if isinstance(values, (str, bytes, numbers.Number)):
         values = (values,)
+    elif isinstance(values, np.ndarray) and values.ndim == 1:
+        values = tuple(values)
+    elif not isinstance(values, Sequence):
+        raise ConfigError(field, values, "a value or a list of values")
     values = tuple(values)
     if not values:
         raise ConfigError(field, values, "at least one value")
     return values
+
+
+def table(field: str, value) -> tuple[tuple[str, object], ...]:
+    """A table ``{name: value}`` (or ``(name, value)`` pairs) as sorted, frozen pairs;
+    anything else is a ConfigError naming ``field``."""
+    if isinstance(value, dict):
+        items = list(value.items())
+    elif isinstance(value, (list, tuple)) and all(
+            isinstance(p, (list, tuple)) and len(p) == 2 for p in value):
+        items = [tuple(p) for p in value]
+    else:
+        raise ConfigError(field, value, "a table {name = value, ...}")
+    names = [k for k, _ in items]
+    for name in names:
+        if not isinstance(name, str):
+            raise ConfigError(field, name, "a table whose keys are names (strings)")
+    if len(set(names)) != len(names):
+        raise ConfigError(field, value, "each name once")
+    return pairs(items)
 
 
 def _broadcast_gain(name: str, value):
@@ -114,10 +148,16 @@ class SweepSpec:
         if isinstance(self.random, dict):
             _known("sweep.random.", self.random, RandomDraws.__dataclass_fields__,
                    "[sweep.random]")
+            if "draws" not in self.random:
+                raise ConfigError("sweep.random.draws", None, "a number of draws >= 1")
             set_(self, "random", RandomDraws(**self.random))
+        elif self.random is not None and not isinstance(self.random, RandomDraws):
+            raise ConfigError("sweep.random", self.random,
+                              "a table {draws, seed, noise, perturb} or a RandomDraws")
         self._check_timing()
         self._check_vehicle()
         self._check_perturb()
+        self._check_random_axes()
         self._check_gains()
         self._check_scenario()
         self._check_engine_options()
@@ -135,8 +175,21 @@ class SweepSpec:
         set_(self, "t_from", t_from)
         set_(self, "tolerance", check_positive("sweep.tolerance", self.tolerance))
 
+    def _check_random_axes(self):
+        """Random draws replace the seeds, noise and perturb axes: setting both is a
+        conflict, not a silent choice."""
+        if self.random is None:
+            return
+        for name, default in (("seeds", (0,)), ("noise", (0.1,)), ("perturb", ())):
+            value = getattr(self, name)
+            if value != default:
+                raise ConfigError(f"sweep.{name}", value if name != "perturb" else dict(value),
+                                  f"no sweep.{name} with sweep.random (the random draws "
+                                  "replace the seeds, noise and perturb axes: set "
+                                  "sweep.random's seed, noise and perturb instead)")
+
     def _check_vehicle(self):
-        vehicle = pairs(self.vehicle)
+        vehicle = table("vehicle", self.vehicle)
         _known("vehicle.", dict(vehicle), tuple(AUVParams.__dataclass_fields__), "AUVParams")
         params = _renamed("vehicle.", "AUVParams.", AUVParams, **dict(vehicle))
         object.__setattr__(self, "vehicle", _changed(params, AUVParams(), dict(vehicle)))
@@ -144,7 +197,7 @@ class SweepSpec:
     def _check_perturb(self):
         grid = []
         names = tuple(AUVParams.__dataclass_fields__)
-        for name, values in pairs(self.perturb):
+        for name, values in table("sweep.perturb", self.perturb):
             _known("sweep.perturb.", {name: values}, names, "AUVParams")
             out = []
             for i, rel in enumerate(_nonempty(f"sweep.perturb.{name}", values)):
@@ -157,12 +210,12 @@ class SweepSpec:
 
     def _check_gains(self):
         names = ControllerGains.field_names()
-        base = dict(pairs(self.base_gains))
+        base = dict(table("controller", self.base_gains))
         _known("controller.", base, names, "ControllerGains")
         base = {k: _broadcast_gain(k, v) for k, v in base.items()}
         _renamed("controller.", "ControllerGains.", ControllerGains, **base)
         grid = []
-        for name, values in pairs(self.gains):
+        for name, values in table("sweep.gains", self.gains):
             _known("sweep.gains.", {name: values}, names, "ControllerGains")
             values = _nonempty(f"sweep.gains.{name}", values)
             grid.append((name, tuple(freeze(_broadcast_gain(name, v)) for v in values)))
@@ -171,7 +224,7 @@ class SweepSpec:
         self._gain_combos()
 
     def _check_scenario(self):
-        extras = pairs(self.scenario)
+        extras = table("scenario", self.scenario)
         _known("scenario.", dict(extras),
                tuple(n for n in Scenario.field_names() if n not in AXES), "Scenario")
         scenario = _renamed("scenario.", "Scenario.", Scenario, duration=self.duration,
@@ -181,14 +234,24 @@ class SweepSpec:
 
     def _check_engine_options(self):
         options = []
-        for engine, opts in pairs(self.engine_options):
+        for engine, opts in table("sweep.engine_options", self.engine_options):
             if engine not in self.engines:
                 raise ConfigError(f"sweep.engine_options.{engine}", opts,
                                   "options of an engine in sweep.engines: "
                                   + ", ".join(self.engines))
-            opts = pairs(opts)
-            _renamed(f"sweep.engine_options.{engine}.", "", make_engine, engine,
-                     AUVParams(**dict(self.vehicle)), self.dt, **dict(opts))
+            prefix = f"sweep.engine_options.{engine}"
+            opts = table(prefix, opts)
+            for key, value in opts:
+                if key.endswith("_path") and value is not None:
+                    check_path(f"{prefix}.{key}", value)
+            try:
+                _renamed(prefix + ".", "", make_engine, engine,
+                         AUVParams(**dict(self.vehicle)), self.dt, **dict(opts))
+            except (TypeError, ValueError) as exc:  # a ConfigError is renamed above
+                if isinstance(exc, ConfigError):
+                    raise
+                raise ConfigError(prefix, dict(opts),
+                                  f"options engine {engine!r} accepts ({exc})") from None
             options.append((engine, opts))
         object.__setattr__(self, "engine_options", tuple(options))
 

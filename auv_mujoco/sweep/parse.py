@@ -3,16 +3,22 @@
 - names ``a,b``; numbers ``0.1,1,10``; seeds ``0:10,42`` (``START:STOP`` is a Python
   range, stop excluded);
 - assignments ``FIELD=V1,V2``: numbers, words (``sign``), ``none``, ``true``/``false``,
-  and vectors with ``/`` (``500/800``).
+  and vectors with ``/`` (``500/800``);
+- engine options ``KEY=VALUE``: one number, word or string, never a vector; an option
+  named ``*_path`` (``model_path``) is a file path and stays the string as written;
+- typed flag values (:func:`number`): one line naming the flag and the allowed range.
 """
 
 from __future__ import annotations
 
+import argparse
+import math
 from collections.abc import Callable
 
 from auv_mujoco.errors import ConfigError
 
-__all__ = ["parse_assignment", "parse_floats", "parse_names", "parse_seeds", "parse_value"]
+__all__ = ["number", "parse_assignment", "parse_floats", "parse_names", "parse_option",
+           "parse_scalar", "parse_seeds", "parse_value", "path_text"]
 
 WORDS = {"none": None, "true": True, "false": False}
 
@@ -59,15 +65,63 @@ def parse_seeds(flag: str, text: str | None) -> tuple[int, ...] | None:
 
 def parse_value(text: str):
     """A number, a word of :data:`WORDS`, a vector ``a/b/c`` or a plain string."""
+    if "/" in text and text.lower() not in WORDS:
+        return [parse_scalar(t) for t in text.split("/")]
+    return parse_scalar(text)
+
+
+def parse_scalar(text: str):
+    """A number, a word of :data:`WORDS` or the string itself (no vectors)."""
     if text.lower() in WORDS:
         return WORDS[text.lower()]
-    if "/" in text:
-        return [parse_value(t) for t in text.split("/")]
     for kind in (int, float):
         try:
             return kind(text)
         except ValueError:
             pass
+    return text
+
+
+def parse_option(flag: str, text: str) -> tuple[str, object]:
+    """``KEY=VALUE`` of an engine option: a ``*_path`` option keeps VALUE verbatim (a path
+    may hold ``/`` and ``,``); any other is one :func:`parse_scalar` value."""
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(flag, text, "KEY=VALUE")
+    if key.endswith("_path"):
+        if not value.strip():
+            raise ConfigError(f"{flag} {key}", value, "a file path")
+        return key, value
+    value = value.strip()
+    if not value:
+        raise ConfigError(f"{flag} {key}", value, "a value")
+    return key, parse_scalar(value)
+
+
+def number(kind: str, minimum: float | None = None, *, strict: bool = False):
+    """An argparse ``type``: an int or float (``kind``), finite, ``>= minimum`` (``>``
+    with ``strict``); a bad value is argparse's one-line error naming the flag."""
+    bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
+    name = ("an integer" if kind == "int" else "a finite number") + bound
+
+    def parse(text: str):
+        try:
+            value = int(text) if kind == "int" else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}") from None
+        if not math.isfinite(value) or (minimum is not None and (
+                value < minimum or (strict and value == minimum))):
+            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}")
+        return value
+
+    return parse
+
+
+def path_text(text: str) -> str:
+    """An argparse ``type`` for a path: any non-empty string."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
     return text
 
 

@@ -10,8 +10,12 @@ sweep, ``scenario.duration``/``dt`` are defaults of the sweep's, ``seed``,
 (``workers``, ``dask``, ``out``), with sub-tables ``[sweep.perturb]`` and
 ``[sweep.gains]`` (product grids ``field = [values...]``), ``[sweep.random]`` (seeded
 draws: ``draws``, ``seed``, ``noise = [lo, hi]``, ``perturb = {field = r}``) and
-``[sweep.engine_options.<engine>]``. Unknown tables and keys are errors naming them.
-Example::
+``[sweep.engine_options.<engine>]``. Unknown tables and keys are errors naming them, and
+so are values of the wrong type and tables or arrays nested more than
+:data:`~auv_mujoco.validation.MAX_NESTING` deep. ``[sweep.random]`` replaces the seeds,
+noise and perturb axes: it cannot be combined with ``[sweep]`` ``seeds``, ``noise`` or
+``perturb`` nor with ``[scenario]`` ``seed``, ``noise_std`` or ``plant_perturbation``;
+``workers`` (a local pool) and ``dask`` (a cluster) exclude each other. Example::
 
     [sweep]
     controllers = ["fsmc", "hybrid"]
@@ -25,6 +29,7 @@ Example::
 from __future__ import annotations
 
 import dataclasses
+import os
 import tomllib
 from pathlib import Path
 
@@ -32,6 +37,7 @@ from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import parse_seeds
+from auv_mujoco.validation import MAX_NESTING, check_int, check_nesting, check_path
 
 __all__ = ["EXECUTION_KEYS", "load_sweep_file", "sweep_from_dict"]
 
@@ -39,6 +45,8 @@ EXECUTION_KEYS = ("workers", "dask", "out")
 FROM_TABLES = ("vehicle", "base_gains", "scenario")
 SCENARIO_AS_SWEEP = {"duration": "duration", "dt": "dt"}
 SCENARIO_AS_AXIS = {"seed": "seeds", "noise_std": "noise"}
+RANDOM_REPLACES = {"sweep": ("seeds", "noise", "perturb"),
+                   "scenario": ("seed", "noise_std", "plant_perturbation")}
 
 
 def _changed(obj, keys) -> dict:
@@ -49,6 +57,10 @@ def sweep_from_dict(data: dict, source: str = "config") -> tuple[dict, dict]:
     """``(spec_kwargs, execution)`` of a parsed sweep file (see the module docstring)."""
     if not isinstance(data, dict):
         raise ConfigError(source, data, "a mapping of tables")
+    for table, value in data.items():
+        items = value.items() if isinstance(value, dict) else ()
+        for key, item in items:  # bounded, so no later step recurses too deep
+            check_nesting(f"{source}[{table}].{key}", item, MAX_NESTING)
     data = dict(data)
     sweep = data.pop("sweep", {})
     if not isinstance(sweep, dict):
@@ -59,6 +71,7 @@ def sweep_from_dict(data: dict, source: str = "config") -> tuple[dict, dict]:
     for key in sweep:
         if key not in allowed:
             raise ConfigError(f"{source}[sweep].{key}", sweep[key], "one of " + ", ".join(allowed))
+    _check_exclusive(data, sweep, source)
     base = config_from_dict(data, source)  # validates [vehicle], [controller], [scenario]
     tables = {t: dict(data.get(t, {})) for t in ("vehicle", "controller", "scenario")}
     spec = {"vehicle": _changed(base.params, tables["vehicle"]),
@@ -74,20 +87,63 @@ def sweep_from_dict(data: dict, source: str = "config") -> tuple[dict, dict]:
         spec["perturb"] = {k: (v,) for k, v in base.scenario.plant_perturbation}
     spec["scenario"] = _changed(base.scenario, sorted(
         given - set(SCENARIO_AS_SWEEP) - set(SCENARIO_AS_AXIS) - {"plant_perturbation"}))
-    execution = {k: sweep.pop(k) for k in EXECUTION_KEYS if k in sweep}
+    execution = _execution({k: sweep.pop(k) for k in EXECUTION_KEYS if k in sweep}, source)
     if isinstance(sweep.get("seeds"), str):
         sweep["seeds"] = parse_seeds(f"{source}[sweep].seeds", sweep["seeds"])
     spec.update(sweep)
     return spec, execution
 
 
+def _check_exclusive(data: dict, sweep: dict, source: str) -> None:
+    """Keys that exclude each other: random draws vs the axes they replace, a local
+    pool vs a Dask cluster."""
+    if "workers" in sweep and "dask" in sweep:
+        raise ConfigError(f"{source}[sweep].workers", sweep["workers"],
+                          f"no workers with {source}[sweep].dask (the Dask cluster's workers "
+                          "run the sweep; workers sizes a local pool)")
+    if "random" not in sweep:
+        return
+    scenario = data.get("scenario", {})
+    given = {"sweep": sweep, "scenario": scenario if isinstance(scenario, dict) else {}}
+    for table, keys in RANDOM_REPLACES.items():
+        for key in keys:
+            if key in given[table]:
+                raise ConfigError(f"{source}[{table}].{key}", given[table][key],
+                                  f"no {key} with {source}[sweep.random] (the random draws "
+                                  "replace the seeds, noise and perturb axes: set "
+                                  "[sweep.random] seed, noise and perturb instead)")
+
+
+def _execution(execution: dict, source: str) -> dict:
+    """``workers`` (an integer >= 0), ``dask`` (a scheduler address), ``out`` (a path)."""
+    p = f"{source}[sweep]."
+    if "workers" in execution:
+        execution["workers"] = check_int(p + "workers", execution["workers"], minimum=0)
+    if "dask" in execution:
+        dask = execution["dask"]
+        if not isinstance(dask, str) or not dask.strip():
+            raise ConfigError(p + "dask", dask, "a scheduler address, e.g. "
+                              "'tcp://127.0.0.1:8786'")
+    if "out" in execution:
+        execution["out"] = Path(check_path(p + "out", execution["out"]))
+    return execution
+
+
 def load_sweep_file(path) -> tuple[dict, dict]:
     """Read ``path`` and return :func:`sweep_from_dict` of it; errors name the file."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ConfigError("--config", path, "a TOML file path")
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError("--config", str(path), f"a readable UTF-8 TOML file ({exc})") from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
+    except RecursionError:  # tomllib parses nested arrays and tables recursively
+        raise ConfigError("--config", str(path),
+                          f"TOML whose tables and arrays nest at most {MAX_NESTING} deep") \
+            from None
     return sweep_from_dict(data, source=str(path))

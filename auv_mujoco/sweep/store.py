@@ -6,17 +6,21 @@ written whole or not at all (:func:`auv_mujoco.io.atomic_path`). A file is *vali
 only if it parses, has this schema, its checksum matches, its key is its name, its
 stored configuration hashes to that key and it was computed by this version of
 auv_mujoco; anything else (truncated by a kill, edited, from another schema, *stale*:
-from another package version, whose numerics may differ) is treated as missing and
-recomputed.
+from another package version, whose numerics may differ, or not a record at all, e.g.
+JSON nested thousands deep) is treated as missing and recomputed, never an error.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 from pathlib import Path
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import write_text
 from auv_mujoco.sweep.config import SCHEMA, RunConfig
+from auv_mujoco.validation import MAX_NESTING, nesting_depth
 from auv_mujoco.versions import config_hash, package_version
 
 __all__ = ["RunStore"]
@@ -43,6 +47,20 @@ class RunStore:
         versions = record.get("versions")
         return versions.get("auv_mujoco") if isinstance(versions, dict) else None
 
+    def check_writable(self, option: str = "out") -> None:
+        """Create the sweep directory and prove it and ``runs/`` take a file; else a
+        ConfigError naming ``option`` (run it before the first run)."""
+        for directory in (self.root, self.runs):
+            try:
+                directory.mkdir(parents=True, exist_ok=True)
+                fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=directory)
+                os.close(fd)
+                os.unlink(probe)
+            except OSError as exc:
+                reason = exc.strerror or type(exc).__name__
+                raise ConfigError(option, str(directory),
+                                  f"a directory this user can write ({reason})") from None
+
     def path(self, key: str) -> Path:
         return self.runs / f"{key}.json"
 
@@ -59,8 +77,8 @@ class RunStore:
         """The valid record stored under ``key``, or ``None`` if missing or corrupt."""
         try:
             record = json.loads(self.path(key).read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, ValueError):
-            return None
+        except (OSError, UnicodeDecodeError, ValueError, RecursionError):
+            return None  # RecursionError: JSON nested deeper than the parser recurses
         return record if self._valid(key, record) else None
 
     def has(self, key: str) -> bool:
@@ -73,6 +91,8 @@ class RunStore:
     def _valid(self, key: str, record) -> bool:
         if not isinstance(record, dict) or any(k not in record for k in REQUIRED):
             return False
+        if nesting_depth(record, MAX_NESTING) > MAX_NESTING:
+            return False  # no record nests this deep; hashing it would exhaust recursion
         if record["schema"] != SCHEMA or record["key"] != key:
             return False
         if self.record_version(record) != self.version:
@@ -81,5 +101,5 @@ class RunStore:
             return False
         try:
             return RunConfig.from_dict(record["config"]).key() == key
-        except (TypeError, ValueError):
-            return False
+        except (TypeError, ValueError, AttributeError, KeyError, OverflowError):
+            return False  # a config of the wrong shape or types
