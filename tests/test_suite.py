@@ -201,6 +201,49 @@ def test_actions_map_to_body_forces_within_the_limits():
     np.testing.assert_array_equal(env.physics.thrust(), [50.0, -200.0, 30.0])
 
 
+SHAPE_EXPECTED = "expected an array of shape (3,): (surge, sway, yaw_moment) in [-1, 1]"
+
+
+@pytest.mark.parametrize("action, shown", [
+    ([0.1, 0.2], "'array of shape (2,)'"), (np.zeros((3, 1)), "'array of shape (3, 1)'"),
+    (0.5, "'array of shape ()'"), (np.zeros(4), "'array of shape (4,)'"), ("abc", "'abc'"),
+])
+def test_action_of_the_wrong_shape_or_type_is_a_config_error(action, shown):
+    env = _load("track_circle")
+    env.reset()
+    ctrl = env.physics.thrust().copy()
+    with pytest.raises(ConfigError) as info:
+        env.step(action)
+    assert str(info.value) == f"action={shown} is invalid: {SHAPE_EXPECTED}"
+    assert info.value.field == "action"
+    np.testing.assert_array_equal(env.physics.thrust(), ctrl)  # nothing was applied
+    env.step(np.zeros(3))  # the environment is still usable
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_actions_are_refused_alike(bad):
+    env = _load("track_lissajous")
+    env.reset()
+    t = env.physics.time()
+    with pytest.raises(ConfigError) as info:
+        env.step([bad, 0.0, 0.0])
+    assert str(info.value) == (f"action=[{bad!r}, 0.0, 0.0] is invalid: expected finite values "
+                               "(out-of-range finite values are clipped to [-1, 1])")
+    assert env.physics.time() == t  # refused before the physics stepped
+
+
+def test_finite_actions_out_of_bounds_are_clipped_and_numpy_dtypes_accepted():
+    env = _load("track_circle", thrust_limits=(100.0, 200.0, 30.0))
+    spec = env.action_spec()
+    assert spec.minimum.shape == spec.maximum.shape == (3,)  # a uniform draw has the shape
+    env.reset()
+    env.step(np.random.default_rng(0).uniform(spec.minimum, spec.maximum))
+    env.step(np.array([3.0, -1e9, 0.5], dtype=np.float32))
+    np.testing.assert_array_equal(env.physics.thrust(), [100.0, -200.0, 15.0])
+    env.step([1, 0, -1])  # plain ints
+    np.testing.assert_array_equal(env.physics.thrust(), [100.0, 0.0, -30.0])
+
+
 def _replay_on_engine(env, eta0, actions, disturbances, n_sub):
     """The suite's episode replayed on engine="mujoco" at the physics step."""
     engine = make_engine("mujoco", AUVParams(), env.physics.timestep())

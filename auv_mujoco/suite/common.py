@@ -31,6 +31,7 @@ __all__ = [
     "RewardShape",
     "Table1Terms",
     "ThrustLimits",
+    "check_action",
     "check_noise",
     "control_steps",
     "make_environment",
@@ -143,12 +144,13 @@ class AUVTask(base.Task):
         super().__init__(random=random)
 
     def action_spec(self, physics):
-        """a in [-1, 1]^3: fractions of ``limits`` (surge X, sway Y, yaw moment N)."""
-        return specs.BoundedArray((3,), np.float64, -1.0, 1.0,
+        """a in [-1, 1]^3: fractions of ``limits`` (surge X, sway Y, yaw moment N); the
+        bounds have the action's shape, as dm_control's ``mujoco.action_spec`` gives them."""
+        return specs.BoundedArray((3,), np.float64, -np.ones(3), np.ones(3),
                                   name="surge,sway,yaw_moment")
 
     def before_step(self, action, physics):
-        physics.set_control(np.clip(action, -1.0, 1.0) * self.limits.as_array())
+        physics.set_control(np.clip(check_action(action), -1.0, 1.0) * self.limits.as_array())
 
     def after_step(self, physics):
         physics.move_target(self.reference(physics.time())[0])
@@ -163,6 +165,27 @@ class AUVTask(base.Task):
         """e = eta_d - eta on (x, y), earth frame [m] (Eq. 10)."""
         eta_d = self.reference(physics.time())[0] if eta_d is None else eta_d
         return eta_d[:2] - physics.pose()[:2]
+
+
+def check_action(action) -> np.ndarray:
+    """``action`` as a float array of the action spec's shape (3,), all finite.
+
+    A wrong shape or a non-numeric action is a ConfigError naming ``action`` (numpy
+    would broadcast or fail deep inside), and so is NaN or +-inf (MuJoCo would reject
+    NaN mid-step and clip inf to the bound). A finite value outside [-1, 1] is clipped
+    to the bounds, as a MuJoCo actuator clamps its control to ``ctrlrange``.
+    """
+    expected = "an array of shape (3,): (surge, sway, yaw_moment) in [-1, 1]"
+    try:
+        a = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError("action", action, expected) from None
+    if a.shape != (3,):
+        raise ConfigError("action", f"array of shape {a.shape}", expected)
+    if not np.all(np.isfinite(a)):
+        raise ConfigError("action", a.tolist(), "finite values (out-of-range finite values "
+                          "are clipped to [-1, 1])")
+    return a
 
 
 def check_noise(noise_std) -> float:
