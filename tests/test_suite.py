@@ -244,6 +244,18 @@ def test_finite_actions_out_of_bounds_are_clipped_and_numpy_dtypes_accepted():
     np.testing.assert_array_equal(env.physics.thrust(), [100.0, 0.0, -30.0])
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    ({"controller": 5}, "controller=5 is invalid: expected a registered controller name or a "
+                        "built Controller"),
+    ({"params": {}}, "params={} is invalid: expected None or an AUVParams"),
+    ({"gains": "fast"}, "gains='fast' is invalid: expected None or a ControllerGains"),
+])
+def test_controller_policy_refuses_wrong_types(kwargs, message):
+    with pytest.raises(ConfigError) as info:
+        ControllerPolicy(_load("track_circle"), **kwargs)
+    assert str(info.value) == message
+
+
 def _replay_on_engine(env, eta0, actions, disturbances, n_sub):
     """The suite's episode replayed on engine="mujoco" at the physics step."""
     engine = make_engine("mujoco", AUVParams(), env.physics.timestep())

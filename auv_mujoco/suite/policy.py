@@ -37,6 +37,13 @@ class ControllerPolicy:
                  params: AUVParams | None = None, gains: ControllerGains | None = None):
         self.task = env.task
         self.dt = env.control_timestep()
+        if params is not None and not isinstance(params, AUVParams):
+            raise ConfigError("params", params, "None or an AUVParams")
+        if gains is not None and not isinstance(gains, ControllerGains):
+            raise ConfigError("gains", gains, "None or a ControllerGains")
+        if not isinstance(controller, (str, Controller)):
+            raise ConfigError("controller", controller,
+                              "a registered controller name or a built Controller")
         if isinstance(controller, str):
             controller = make_controller(
                 controller, AUVParams() if params is None else params,
