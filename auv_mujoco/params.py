@@ -80,12 +80,21 @@ class AUVParams:
         """Parameters with ``field *= (1 + relative[field])`` (Eq. 8 uncertainty).
 
         ``relative`` maps field names to relative changes, e.g. ``{"mass": 0.2}`` for
-        a plant 20 % heavier than the nominal model; each change must be > -1.
+        a plant 20 % heavier than the nominal model (or is ``(name, change)`` pairs);
+        each change must be > -1.
         """
         names = {f.name for f in dataclasses.fields(self)}
+        if isinstance(relative, Mapping):
+            items = list(relative.items())
+        elif isinstance(relative, (list, tuple)) and all(
+                isinstance(pair, (list, tuple)) and len(pair) == 2 for pair in relative):
+            items = [tuple(pair) for pair in relative]
+        else:
+            raise ConfigError("perturbation", relative,
+                              "a mapping {parameter: relative change}")
         changes = {}
-        for name, rel in relative.items():
-            if name not in names:
+        for name, rel in items:
+            if not isinstance(name, str) or name not in names:
                 raise ConfigError(f"perturbation.{name}", rel,
                                   "a field of AUVParams: " + ", ".join(sorted(names)))
             rel = check_finite(f"perturbation.{name}", rel)

@@ -103,3 +103,18 @@ def test_nesting_is_measured_without_recursion():
     with pytest.raises(ConfigError, match="nested at most 16 deep"):
         check_nesting("t", deep)
     assert check_nesting("t", {"a": [[1, 2], {"b": (3,)}]}, 4) == {"a": [[1, 2], {"b": (3,)}]}
+
+
+@pytest.mark.parametrize("relative, message", [
+    (5, "perturbation=5 is invalid: expected a mapping {parameter: relative change}"),
+    ([["mass"], 0.1], "perturbation=[['mass'], 0.1] is invalid: expected a mapping "
+                      "{parameter: relative change}"),
+    ([(["mass"], 0.1)], "perturbation.['mass']=0.1 is invalid: expected a field of AUVParams: "
+                        "N_r, N_rdot, N_rr, X_u, X_udot, X_uu, Y_v, Y_vdot, Y_vv, inertia_z, "
+                        "mass"),
+])
+def test_perturbed_refuses_what_is_not_a_mapping_of_names(relative, message):
+    with pytest.raises(ConfigError) as info:
+        AUVParams().perturbed(relative)
+    assert str(info.value) == message
+    assert AUVParams().perturbed([("mass", np.float32(0.5))]).mass == 185.0 * 1.5
