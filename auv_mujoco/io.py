@@ -6,9 +6,32 @@ import contextlib
 import json
 import os
 import tempfile
+import threading
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_json", "write_text"]
+__all__ = ["atomic_path", "partial_files", "write_json", "write_text"]
+
+def _read_umask() -> int:
+    """The process umask, read without changing it where the OS tells it (Linux)."""
+    with contextlib.suppress(OSError, ValueError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    umask = os.umask(0o022)  # elsewhere: once, at import, before any thread writes
+    os.umask(umask)
+    return umask
+
+
+_UMASK = _read_umask()
+_partial: set[str] = set()  # temporaries being written now, in this process
+_partial_lock = threading.Lock()
+
+
+def partial_files() -> list[str]:
+    """The temporaries :func:`atomic_path` is writing now in this process (a worker
+    that is ended removes them before it exits)."""
+    with _partial_lock:
+        return list(_partial)
 
 
 @contextlib.contextmanager
@@ -17,10 +40,10 @@ def atomic_path(path):
     success, delete it on any error (including KeyboardInterrupt)."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    with _partial_lock:
+        _partial.add(tmp)
     os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would make results private
+    os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp's 0600 would make results private
     try:
         yield Path(tmp)
         os.replace(tmp, path)
@@ -28,6 +51,9 @@ def atomic_path(path):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+    finally:
+        with _partial_lock:
+            _partial.discard(tmp)
 
 
 def write_text(path, text: str) -> None:

@@ -10,15 +10,15 @@ renamed when complete: an interrupted render leaves no half-written file.
 from __future__ import annotations
 
 import collections
-import multiprocessing
+import dataclasses
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import mediapy
 
 from auv_mujoco.errors import RenderError
 from auv_mujoco.io import atomic_path
+from auv_mujoco.processes import WorkerPool, process_pool
 from auv_mujoco.render.backend import backend_environment, select_backend
 from auv_mujoco.render.ffmpeg import ffmpeg_exe
 from auv_mujoco.render.scene import Track
@@ -49,7 +49,7 @@ class VideoRenderer:
         self.settings = settings or RenderSettings()
         self.model_path = None if model_path is None else str(model_path)
         self.backend: str | None = None
-        self._pool: ProcessPoolExecutor | None = None
+        self._pool: WorkerPool | None = None
         self._env = None
 
     def __enter__(self) -> VideoRenderer:
@@ -57,22 +57,29 @@ class VideoRenderer:
         self._env = backend_environment(self.backend)
         self._env.__enter__()
         n = self.settings.n_workers
-        self._pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
-        for f in [self._pool.submit(ping) for _ in range(n)]:
-            f.result()
+        self._pool = process_pool(n)
+        try:
+            for f in [self._pool.submit(ping) for _ in range(n)]:
+                f.result()
+        except BaseException:
+            self.__exit__(KeyboardInterrupt, None, None)
+            raise
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, exc_type, *exc) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+            if exc_type is None:
+                self._pool.shutdown(wait=True)
+            else:  # an error or an interrupt: end the workers now, not after their chunks
+                self._pool.stop()
             self._pool = None
         if self._env is not None:
-            self._env.__exit__(*exc)
+            self._env.__exit__(exc_type, *exc)
             self._env = None
 
     def worker_pids(self) -> list[int]:
         """Process ids of the render workers (for measurements)."""
-        return [] if self._pool is None else list(self._pool._processes)
+        return [] if self._pool is None else self._pool.worker_pids()
 
     def write(self, results: Sequence, path, *, titles: Sequence[str] | None = None,
               progress: Callable[[int], None] | None = None) -> Path:
@@ -88,6 +95,7 @@ class VideoRenderer:
         path.parent.mkdir(parents=True, exist_ok=True)
         mediapy.set_ffmpeg(ffmpeg_exe())
         with atomic_path(path) as tmp:
+            job = dataclasses.replace(job, partial_output=str(tmp))
             try:
                 with mediapy.VideoWriter(tmp, shape=job.shape, fps=self.settings.fps,
                                          codec=CODEC, crf=self.settings.crf,

@@ -10,6 +10,7 @@ import dataclasses
 
 import numpy as np
 
+from auv_mujoco.processes import remove_on_exit
 from auv_mujoco.render.scene import FrameRenderer, Track
 from auv_mujoco.render.settings import RenderSettings
 
@@ -20,11 +21,14 @@ _CACHE: dict[tuple, FrameRenderer] = {}
 
 @dataclasses.dataclass(frozen=True)
 class RenderJob:
-    """One video: its panes' tracks, the settings and the MJCF scene (None: default)."""
+    """One video: its panes' tracks, the settings, the MJCF scene (None: default) and
+    the temporary file the encoder is writing (removed if this worker is ended early:
+    the parent may be gone, and nobody else would)."""
 
     tracks: tuple[Track, ...]
     settings: RenderSettings
     model_path: str | None = None
+    partial_output: str | None = None
 
     @property
     def n_frames(self) -> int:
@@ -53,6 +57,8 @@ def ping() -> bool:
 
 def render_chunk(job: RenderJob, start: int, stop: int) -> np.ndarray:
     """Frames ``start`` to ``stop - 1`` of ``job``: ``(stop - start, height, width, 3)``."""
+    if job.partial_output is not None:
+        remove_on_exit(job.partial_output)
     renderer = _renderer(job)
     out = np.empty((stop - start, *job.shape, 3), np.uint8)
     for i, k in enumerate(range(start, stop)):

@@ -2,60 +2,53 @@
 
 ``main(argv)`` returns the exit status: 0 on success, 2 for a bad option or an output
 that cannot be written (one line on stderr naming it, nothing simulated), 1 for a run
-that failed (e.g. diverged), 130 when interrupted (files already written are complete;
-nothing is left half-written).
+that failed (e.g. diverged: the other runs still finish and are written), 130 when
+interrupted by Ctrl-C and 143 by SIGTERM (files already written are complete; nothing
+is left half-written, and no worker process outlives the job).
 """
 
 from __future__ import annotations
 
-import signal
 import sys
-import threading
 
 from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.run.cli import build_parser
+from auv_mujoco.run.execute import RunsFailed
 from auv_mujoco.run.job import config_error_line, prepare, run_job
 
 __all__ = ["build_parser", "main"]
 
 
-class _InterruptWatch:
-    """Remember a Ctrl-C while the job runs: a child (ffmpeg, a worker) killed by the
-    same SIGINT makes its own error first, which must still read as an interruption."""
-
-    def __init__(self):
-        self.seen = False
-        self._previous = None
-
-    def _handler(self, signum, frame):
-        self.seen = True
-        raise KeyboardInterrupt
-
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            self._previous = signal.signal(signal.SIGINT, self._handler)
-        return self
-
-    def __exit__(self, *exc):
-        if self._previous is not None:
-            signal.signal(signal.SIGINT, self._previous)
-        return False
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the job of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
-    with _InterruptWatch() as watch:
+    with InterruptWatch() as watch:
         status = _main(argv, watch)
     return status
 
 
-def _interrupted() -> int:
+def _interrupted(watch: InterruptWatch) -> int:
     print("interrupted: files written so far are complete, none is half-written",
           file=sys.stderr)
-    return 130
+    return watch.status
 
 
-def _main(argv, watch: _InterruptWatch) -> int:
+def _failed(exc: BaseException, watch: InterruptWatch) -> int:
+    """One line for a failure while running; 2 if it was bad input, else 1."""
+    if watch.seen:
+        return _interrupted(watch)
+    first = exc.first if isinstance(exc, RunsFailed) else exc
+    if isinstance(first, ConfigError):
+        line = config_error_line(first)
+        if isinstance(exc, RunsFailed):
+            line = f"error: {exc}"
+        print(line, file=sys.stderr)
+        return 2
+    print("error: " + " ".join(str(exc).split()), file=sys.stderr)
+    return 1
+
+
+def _main(argv, watch: InterruptWatch) -> int:
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # --help (0) or a bad option (2, one line already printed)
@@ -68,16 +61,15 @@ def _main(argv, watch: _InterruptWatch) -> int:
     except AUVError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        return _interrupted(watch)
     try:
         run_job(job)
-    except ConfigError as exc:
-        print(config_error_line(exc), file=sys.stderr)
-        return 2
     except (AUVError, OSError) as exc:
-        if watch.seen:
-            return _interrupted()
-        print("error: " + " ".join(str(exc).split()), file=sys.stderr)
-        return 1
+        return _failed(exc, watch)
     except KeyboardInterrupt:
-        return _interrupted()
+        return _interrupted(watch)
+    finally:
+        if job.lock is not None:
+            job.lock.release()
     return 0

@@ -1,25 +1,42 @@
 """Running a study's simulations: checks before the first run, then the runs in parallel.
 
 Each run is simulated and saved (``save_run``: every file whole or not at all) in a
-worker process; the results come back for the figures, videos and report.
+worker process; the results come back for the figures, videos and report. A run that
+fails (diverges, or meets a bad input only a worker can see) does not stop the others:
+they all finish and are written, then :class:`RunsFailed` names the first failure in
+plan order, so the one line a user reads is the same for any number of workers. On
+Ctrl-C or SIGTERM the workers are ended at once and remove their partial files.
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import tempfile
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import BrokenExecutor, as_completed
 from pathlib import Path
 
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.processes import process_pool
 from auv_mujoco.report.study import RunSpec, save_run
 from auv_mujoco.result import Result
 from auv_mujoco.run.plan import estimated_cost
 from auv_mujoco.simulate import simulate
 
-__all__ = ["check_writable", "run_one", "run_specs"]
+__all__ = ["RunsFailed", "check_writable", "run_one", "run_specs"]
+
+
+class RunsFailed(AUVError):
+    """Some runs of a study failed; the others finished and were written.
+
+    ``failures`` is ``[(label, exception)]`` in plan order; ``first`` the first one."""
+
+    def __init__(self, failures: list[tuple[str, BaseException]], total: int):
+        self.failures = failures
+        label, self.first = failures[0]
+        more = (f" ({len(failures) - 1} more of {total} runs failed)" if len(failures) > 1
+                else "")
+        super().__init__(f"run {label}: " + " ".join(str(self.first).split()) + more)
 
 
 def check_writable(option: str, directory: Path) -> Path:
@@ -48,24 +65,35 @@ def run_one(spec: RunSpec, sim_kwargs: dict, out: Path) -> Result:
 
 def run_specs(specs: Sequence[RunSpec], sim_kwargs: dict, out: Path, *, workers: int = 1,
               progress: Callable[[RunSpec], None] | None = None) -> list[Result]:
-    """Every run of ``specs`` (longest first over ``workers`` processes), in plan order."""
+    """Every run of ``specs`` (longest first over ``workers`` processes), in plan order;
+    :class:`RunsFailed` after all of them if any failed."""
     order = sorted(range(len(specs)), key=lambda i: -estimated_cost(specs[i]))
     results: list[Result | None] = [None] * len(specs)
+    errors: dict[int, BaseException] = {}
+
+    def land(i: int, outcome: Callable[[], Result]) -> None:
+        try:
+            results[i] = outcome()
+        except (AUVError, OSError) as exc:
+            errors[i] = exc
+        except BrokenExecutor as exc:  # the worker process itself died (killed, no memory)
+            errors[i] = AUVError(f"its worker process ended abruptly ({exc})")
+        if progress:
+            progress(specs[i])
+
     if workers <= 1 or len(specs) <= 1:
         for i in order:
-            results[i] = run_one(specs[i], sim_kwargs, out)
-            if progress:
-                progress(specs[i])
-        return results
-    ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(min(workers, len(specs)), mp_context=ctx) as pool:
-        futures = {pool.submit(run_one, specs[i], sim_kwargs, out): i for i in order}
+            land(i, lambda i=i: run_one(specs[i], sim_kwargs, out))
+    else:
+        pool = process_pool(min(workers, len(specs)))
         try:
+            futures = {pool.submit(run_one, specs[i], sim_kwargs, out): i for i in order}
             for f in as_completed(futures):
-                results[futures[f]] = f.result()
-                if progress:
-                    progress(specs[futures[f]])
+                land(futures[f], f.result)
         except BaseException:
-            pool.shutdown(wait=True, cancel_futures=True)
+            pool.stop()  # Ctrl-C, SIGTERM: end the workers now; they leave no partial file
             raise
+        pool.shutdown(wait=True)
+    if errors:
+        raise RunsFailed([(specs[i].label, errors[i]) for i in sorted(errors)], len(specs))
     return results

@@ -19,6 +19,7 @@ from tqdm import tqdm
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.figures import FIGURES, make_figures
 from auv_mujoco.io import write_json
+from auv_mujoco.outputs import DirectoryLock, claim_directory, new_default_directory
 from auv_mujoco.render import (
     RenderSettings,
     VideoRenderer,
@@ -49,6 +50,7 @@ class Job:
     figures: bool
     video_each: bool
     quiet: bool
+    lock: DirectoryLock | None = None
     timings: dict = dataclasses.field(default_factory=dict)
 
 
@@ -71,21 +73,26 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
 def prepare(args: argparse.Namespace) -> Job:
     """Check everything that can fail before the first simulation; returns the job."""
     sim_kwargs = _sim_kwargs(args)
-    out = args.out or Path("runs") / time.strftime("%Y%m%d-%H%M%S")
     render = None if args.no_video else render_settings(args)
     videos = None
     if render is not None:
-        videos = args.videos or (out / "videos" if args.out is not None else Path("videos"))
-    check_writable("--out", out)
+        videos = args.videos or (args.out / "videos" if args.out is not None
+                                 else Path("videos"))
+    if args.out is not None:
+        check_writable("--out", args.out)
     if videos is not None:
         check_writable("--videos", videos)
         select_backend()  # RenderError (one line, both backends) before any run
         ffmpeg_exe()  # RenderError (one line) if the encoder is missing
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
                        noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat)
+    # Last, once every check passed: a new default directory, or the given one locked
+    # for this job (refused if another job writes there or it holds earlier results).
+    out = args.out if args.out is not None else new_default_directory()
+    lock = claim_directory(out, "--out", overwrite=args.overwrite)
     return Job(specs=specs, sim_kwargs=sim_kwargs, out=out, videos=videos, render=render,
                workers=args.workers or os.cpu_count() or 1, figures=not args.no_figures,
-               video_each=args.video_each, quiet=args.quiet)
+               video_each=args.video_each, quiet=args.quiet, lock=lock)
 
 
 def _bar(job: Job, total: int, desc: str, unit: str) -> tqdm:

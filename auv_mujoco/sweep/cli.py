@@ -26,6 +26,8 @@ import sys
 from pathlib import Path
 
 from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.outputs import claim_directory
+from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import (
     number,
@@ -230,12 +232,13 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # --help (0) or a bad option (2, its one line printed)
         return int(exc.code or 0)
-    try:
-        return _sweep(args)
-    except KeyboardInterrupt:
-        print("interrupted: finished runs are kept; rerun the same command to resume",
-              file=sys.stderr)
-        return 130
+    with InterruptWatch() as watch:  # Ctrl-C and SIGTERM alike: 130 / 143
+        try:
+            return _sweep(args)
+        except KeyboardInterrupt:
+            print("interrupted: finished runs are kept; rerun the same command to resume",
+                  file=sys.stderr)
+            return watch.status
 
 
 def _error(exc: BaseException, status: int) -> int:
@@ -253,19 +256,24 @@ def _sweep(args) -> int:
             print(f"{len(runs)} runs, {done} already in {out}")
             return 0
         RunStore(out).check_writable("--out")
+        # One sweep at a time per directory (a sweep resumes into its own results).
+        lock = claim_directory(out, "--out", reuse=True)
     except (AUVError, OSError) as exc:
         return _error(exc, 2)
     try:
         report = run_sweep(spec, out, workers=execution.get("workers", os.cpu_count() or 1),
                            dask=execution.get("dask"), progress=not args.no_progress)
-        write_summary(report.records, out, spec.tolerance, figures=not args.no_figures)
+        write_summary(report.summary_records, out, spec.tolerance,
+                      figures=not args.no_figures)
     except ConfigError as exc:  # input found when the executor opens (a Dask address)
         return _error(exc, 2)
     except (AUVError, OSError) as exc:  # while running: a lost cluster, a failed write
         return _error(exc, 1)
+    finally:
+        lock.release()
     print(f"{report.total} runs: {report.skipped} already done, {report.computed} computed, "
           f"{len(report.failed)} failed ({report.wall_s:.1f} s) -> {out}")
-    print(_report_line(summary_rows(report.records, spec.tolerance)))
+    print(_report_line(summary_rows(report.summary_records, spec.tolerance)))
     for key, message in report.failed[:5]:
         print(f"failed {key}: {message}", file=sys.stderr)
     return 1 if report.failed else 0

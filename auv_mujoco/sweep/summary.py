@@ -5,7 +5,8 @@ Columns: ``key``, ``controller``, ``engine``, ``seed``, ``noise_std`` [N], ``dur
 ``max_i |delta_i|``), one ``perturb_<field>`` per perturbed Table 1 field (0 where
 nominal), one ``gain_<field>`` per gain the sweep changes (its value in every row, JSON text for
 a vector),
-``outcome`` (``"ok"`` or ``"diverged"``), ``success``, every metric of the steady-state
+``outcome`` (``"ok"``, ``"diverged"``, or ``"failed"``: the run could not be computed,
+``failure`` says why), ``success``, every metric of the steady-state
 window (``max_abs_e`` [m], ``rms_e_x``..., ``tv_tau_X`` [N/s], ``hf_power_fraction``...),
 ``wall_s`` and, for a diverged run, ``divergence_t`` [s] and ``divergence_variable``;
 ``noise_level`` and ``perturb_level`` group ``noise_std`` and ``perturb_size`` for the
@@ -83,6 +84,7 @@ def summary_rows(records: list[dict], tolerance: float) -> list[dict]:
         div = record.get("divergence") or {}
         row["divergence_t"] = _num(div.get("t"))
         row["divergence_variable"] = div.get("variable") or ""
+        row["failure"] = record.get("failure") or ""
         rows.append(row)
     for column, level in LEVELS.items():
         for row, value in zip(rows, levels([r[column] for r in rows]), strict=True):
@@ -101,7 +103,8 @@ def aggregate(rows: list[dict], by: tuple[str, ...]) -> list[dict]:
         errors = [r["max_abs_e"] for r in members if r["outcome"] == "ok"]
         entry = dict(zip(by, group, strict=True))
         entry.update(n=len(members), successes=sum(r["success"] for r in members),
-                     diverged=sum(r["outcome"] == "diverged" for r in members))
+                     diverged=sum(r["outcome"] == "diverged" for r in members),
+                     failed=sum(r["outcome"] == "failed" for r in members))
         entry["success_rate"] = entry["successes"] / entry["n"]
         entry["median_max_abs_e"] = statistics.median(errors) if errors else math.nan
         out.append(entry)
