@@ -11,7 +11,7 @@ the hull a plausible vehicle. Every evaluation compiles the hull with MuJoCo's c
 and measures MuJoCo's own fluid forces.
 
 ``python -m auv_mujoco.mujoco.calibration`` prints the fluid-vs-Table 1 table of
-``models/README.md`` (see :mod:`auv_mujoco.mujoco.fluid_table`).
+``docs/mujoco.md`` (see :mod:`auv_mujoco.mujoco.fluid_table`).
 """
 
 from __future__ import annotations

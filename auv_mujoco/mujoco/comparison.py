@@ -1,12 +1,12 @@
-"""Like-for-like runs of the MuJoCo and analytic engines (SPEC §5 cross-validation).
+"""Like-for-like runs of the MuJoCo and analytic engines (cross-validation, docs/mujoco.md).
 
-The open-loop profile of issue 3 is a controller like any other (a callable
+The open-loop profile is a controller like any other (a callable
 ``(t, eta, nu) -> tau``), so both engines see the same ``tau`` held over each step and
 the same disturbance sequence for the same seed (``simulate`` draws it once).
 
     python -m auv_mujoco.mujoco.comparison [--open-loop 60] [--duration 100] [--seed 0]
 
-prints the max |delta eta| table of ``models/README.md``.
+prints the max |delta eta| table of ``docs/mujoco.md``.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ class OpenLoopProfile:
     """``tau = (A_X sin(w_X t), A_Y cos(w_Y t), A_N sin(w_N t))``, body frame.
 
     Amplitudes ``A`` [N, N, N m] and angular frequencies ``w`` [rad/s]; the defaults
-    are issue 3's: (50 sin 0.5t, 30 cos 0.3t, 5 sin 0.7t).
+    are the cross-validation's: (50 sin 0.5t, 30 cos 0.3t, 5 sin 0.7t).
     """
 
     amplitudes: tuple[float, float, float] = (50.0, 30.0, 5.0)
@@ -61,10 +61,10 @@ def tracking_errors(result) -> dict[str, float]:
 
 def main(argv=None) -> None:
     """Print max |delta eta| between the engines (table1, RK4): the open loop and the
-    closed loops of issue 3. ``python -m auv_mujoco.mujoco.comparison --help``."""
+    closed loops of the cross-validation. ``python -m auv_mujoco.mujoco.comparison --help``."""
     import argparse
 
-    p = argparse.ArgumentParser(description="MuJoCo table1 vs analytic engine (issue 3)")
+    p = argparse.ArgumentParser(description="MuJoCo table1 vs analytic engine")
     p.add_argument("--open-loop", type=float, default=60.0, help="open-loop run [s]")
     p.add_argument("--duration", type=float, default=100.0, help="closed-loop run [s]")
     p.add_argument("--controllers", default="hybrid,fsmc", help="comma list")

@@ -1,4 +1,4 @@
-"""The fluid-vs-Table 1 table of ``models/README.md``, measured (issue 3).
+"""The fluid-vs-Table 1 table of ``docs/mujoco.md``, measured.
 
     python -m auv_mujoco.mujoco.calibration [--duration 100] [--controllers hybrid,fsmc]
         [--out FILE.md]
@@ -129,7 +129,7 @@ def _quadratic_floor(params: AUVParams) -> float:
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description="MuJoCo fluid model vs Table 1 (issue 3)")
+    p = argparse.ArgumentParser(description="MuJoCo fluid model vs Table 1")
     p.add_argument("--duration", type=float, default=100.0, help="closed-loop run [s]")
     p.add_argument("--controllers", default="hybrid,fsmc", help="comma list")
     p.add_argument("--out", default=None, help="also write the table to this file")
