@@ -81,6 +81,10 @@ def load_model(path: str | Path | None = None, *, hull_size=None,
     path = DEFAULT_MODEL if path is None else Path(path)
     if not path.is_file():
         what = "a directory" if path.is_dir() else "missing"
+        override = os.environ.get("AUV_MUJOCO_MODELS")
+        if override and path.parent == MODELS_DIR:
+            raise ConfigError("AUV_MUJOCO_MODELS", override,
+                              f"a folder holding the MJCF models ({path.name} is {what})")
         raise ConfigError("model_path", str(path),
                           f"an existing MJCF file (the path is {what})")
     try:
