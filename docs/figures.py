@@ -409,7 +409,7 @@ SENTENCES = {  # name -> (document, renderer)
     "surface-jump": ("README.md", lambda v: (
         f"(~{v['study.half_surface_jump']:.2f} m/s at the paper's gains)")),
     "tv-ratio": ("README.md", lambda v: (
-        "(total variation of X and Y ÷ "
+        "(total variation of X and Y after 5 s ÷ "
         f"{thousands(v['study.tv_ratio'][0])} and {thousands(v['study.tv_ratio'][1])})")),
     "paper-sign": ("README.md", lambda v: (
         "keeps a steady offset of "
