@@ -20,9 +20,10 @@ _REPR.maxdict, _REPR.maxlevel = 6, 3
 
 
 def short_repr(value: object, limit: int = 100) -> str:
-    """``repr(value)``, cut to about ``limit`` characters (``...`` marks the cut)."""
+    """``repr(value)`` on one line, cut to about ``limit`` characters (``...`` marks
+    the cut)."""
     try:
-        text = _REPR.repr(value)
+        text = " ".join(_REPR.repr(value).split())
     except Exception:  # a repr that raises: name the type instead
         text = f"<{type(value).__name__}>"
     return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -65,6 +65,8 @@ class MujocoEngine(Engine):
         self.integrator = check_choice("integrator", opts["integrator"], INTEGRATORS)
         passive = check_choice("passive", opts["passive"], CALLBACKS)
         hull = _hull(opts["fluid_hull"])
+        if opts["model_path"] is not None and not isinstance(opts["model_path"], (str, Path)):
+            raise ConfigError("model_path", opts["model_path"], "None or a file path (a string)")
         self.model_path = Path(DEFAULT_MODEL if opts["model_path"] is None
                                else opts["model_path"])
         self.hull = hull
