@@ -18,6 +18,7 @@ re-measures, stores and rewrites the documents (then review the diff).
 from __future__ import annotations
 
 import ast
+import importlib.util
 import math
 import re
 import sys
@@ -26,8 +27,10 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "docs"))
-import figures  # noqa: E402
+_spec = importlib.util.spec_from_file_location("auv_docs_figures", ROOT / "docs" / "figures.py")
+figures = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = figures
+_spec.loader.exec_module(figures)
 
 DATA = figures.load()
 STORED = {k: e["value"] for k, e in DATA["figures"].items()}
