@@ -1,4 +1,4 @@
-"""MuJoCo engine throughput against a raw ``mj_step`` loop on the same model (issue 3).
+"""MuJoCo engine throughput against a raw ``mj_step`` loop on the same model.
 
 Target: the closed loop's MuJoCo stepping at >= 0.7x the steps/s of a raw
 ``mujoco.mj_step`` loop on the same compiled model and integrator (RK4, dt = 1 ms,
@@ -12,13 +12,17 @@ run mean anything):
   Python between them, without and with the compiled ``mjcb_passive`` installed: the
   floor for any closed loop on this model (context, not the target's baseline).
 * ``engine loop``: what the closed loop asks of the engine each step:
-  ``state()`` then ``step(tau_n, E_n)`` (ctrl, held E, compiled mjcb_passive set and
-  restored around ``mj_step``), with a precomputed tau sequence.
+  ``state()`` then ``step(tau_n, E_n)`` (ctrl, held E, ``mj_step``) inside the engine's
+  ``session()`` (the compiled mjcb_passive installed once), with a precomputed tau
+  sequence.
 * ``engine loop, python callback``: the same with ``passive="python"``.
+* ``engine steps alone``: the compiled-callback engine loop outside a session: each
+  ``step`` registers the vehicle with MuJoCo's process-wide callback and warning handler
+  and releases them (what stepping an engine by hand costs).
 * ``simulate(hybrid, compiled)``: the whole closed loop, control law included, in the
   compiled MuJoCo loop (``auv_mujoco/compiled/mujoco_loop.py``: one numba kernel per GL
   block calls libmujoco's ``mj_step`` itself), as ``simulate`` runs it by default. Its
-  ratio to ``raw mj_step`` is the issue 3 / issue 6 target (>= 0.7); it includes the
+  ratio to ``raw mj_step`` is the target (>= 0.7); it includes the
   compiled ``mjcb_passive`` the raw loop does without.
 * ``simulate(hybrid, pure)``: the same closed loop with ``compiled=False`` (pure-Python
   FSMC + GL history per step), for context; the law dominates its cost.
@@ -65,18 +69,21 @@ def c_loop(steps: int, callback: bool) -> float:
         return (time.perf_counter() - start) / steps
 
 
-def engine_loop(steps: int, passive: str) -> float:
-    """Seconds per step of state() + step(tau, E), as the closed loop calls them."""
+def engine_loop(steps: int, passive: str, session: bool = True) -> float:
+    """Seconds per step of state() + step(tau, E), as the closed loop calls them: inside
+    the engine's session (``simulate`` opens one per run), or step by step alone (each
+    step then registers the vehicle with the process-wide callback itself)."""
     engine = MujocoEngine(AUVParams(), DT, passive=passive)
     t = np.arange(steps) * DT
     tau = np.column_stack([50 * np.sin(0.5 * t), 30 * np.cos(0.3 * t), 5 * np.sin(0.7 * t)])
     E = disturbance_sequence(steps, 0.1, 0)
     engine.reset(np.zeros(3), np.zeros(3))
-    start = time.perf_counter()
-    for n in range(steps):
-        engine.state()
-        engine.step(tau[n], E[n])
-    return (time.perf_counter() - start) / steps
+    with engine.session() if session else contextlib.nullcontext():
+        start = time.perf_counter()
+        for n in range(steps):
+            engine.state()
+            engine.step(tau[n], E[n])
+        return (time.perf_counter() - start) / steps
 
 
 def closed_loop(steps: int, compiled: bool) -> float:
@@ -97,6 +104,7 @@ def main() -> None:
             "mj_step nstep in C + callback": lambda n: c_loop(n, True),
             "engine loop (compiled callback)": lambda n: engine_loop(n, "compiled"),
             "engine loop (python callback)": lambda n: engine_loop(n, "python"),
+            "engine steps alone (no session)": lambda n: engine_loop(n, "compiled", False),
             "simulate(hybrid, compiled)": lambda n: closed_loop(n, True),
             "simulate(hybrid, pure)": lambda n: closed_loop(n, False)}
     engine_loop(100, "compiled")  # compile the callback outside the timings
