@@ -7,7 +7,7 @@
 
 Each figure is measured through the public API, by the same calls as the command the
 documents name beside it (``python -m auv_mujoco.run``, ``python -m
-auv_mujoco.mujoco.comparison``, ``python -m auv_mujoco.mujoco.calibration``), and printed
+auv_mujoco.studies.comparison``, ``python -m auv_mujoco.studies.fluid_table``), and printed
 with that command. ``docs/figures.json`` holds the values the documents print, with the
 tolerance within which a fresh measurement must agree; ``tests/test_docs.py`` checks the
 documents against the file and the file against fresh measurements. The tables sit
@@ -43,8 +43,8 @@ COMMANDS = {
     "model": "python docs/figures.py --group model",
     "study": "python -m auv_mujoco.run (summary table) or python docs/figures.py",
     "readings": "python docs/figures.py --group readings",
-    "crossval": "python -m auv_mujoco.mujoco.comparison",
-    "fluid": "python -m auv_mujoco.mujoco.calibration",
+    "crossval": "python -m auv_mujoco.studies.comparison",
+    "fluid": "python -m auv_mujoco.studies.fluid_table",
 }
 COMMANDS["fluid-open-loop"] = COMMANDS["fluid"]
 STUDY_RUNS = {  # label -> (controller, options); the paper scenario: 100 s, 1 ms, 0.1 N
@@ -158,9 +158,9 @@ def measure_readings(values: dict) -> None:
 
 
 def _crossval_runs(cache: dict) -> dict:
-    """``python -m auv_mujoco.mujoco.comparison``'s runs (MuJoCo table1 vs analytic)."""
+    """``python -m auv_mujoco.studies.comparison``'s runs (MuJoCo table1 vs analytic)."""
     if "crossval" not in cache:
-        from auv_mujoco.mujoco.comparison import OpenLoopProfile, compare
+        from auv_mujoco.studies.comparison import OpenLoopProfile, compare
 
         cache["crossval"] = {"open loop": compare(OpenLoopProfile(), duration=60.0, seed=0)}
         for c in ("hybrid", "fsmc"):
@@ -177,22 +177,22 @@ FLUID_ERRORS = ("max_abs_e_x", "max_abs_e_y", "rms_e_x", "rms_e_y", "max_abs_psi
 
 
 def measure_fluid(values: dict, cache: dict) -> None:
-    """The fluid-vs-Table 1 table (``auv_mujoco.mujoco.fluid_table``), its table1 and
+    """The fluid-vs-Table 1 table (``auv_mujoco.studies.fluid_table``), its table1 and
     analytic columns taken from the cross-validation's runs (the same runs)."""
     import mujoco
 
     from auv_mujoco import AUVParams, simulate
     from auv_mujoco.engines.mujoco_engine import MujocoEngine
-    from auv_mujoco.mujoco.calibration import calibrate, hull_residual
-    from auv_mujoco.mujoco.comparison import tracking_errors
-    from auv_mujoco.mujoco.fluid import (
+    from auv_mujoco.studies.calibration import calibrate, hull_residual
+    from auv_mujoco.studies.comparison import tracking_errors
+    from auv_mujoco.studies.fluid import (
         apparent_inertia,
         decelerating_force,
         fluid_drag,
         rms,
         table1_drag,
     )
-    from auv_mujoco.mujoco.fluid_table import _quadratic_floor
+    from auv_mujoco.studies.fluid_table import _quadratic_floor
 
     params, dt = AUVParams(), 1e-3
     cal = calibrate(params)
@@ -233,8 +233,8 @@ def measure_fluid_open_loop(values: dict, cache: dict) -> None:
     """The fluid table's open-loop rows (60 s of the open-loop profile: the pure loop,
     a callable controller is not compiled; the costliest rows)."""
     from auv_mujoco import simulate
-    from auv_mujoco.mujoco.calibration import calibrate
-    from auv_mujoco.mujoco.comparison import OpenLoopProfile
+    from auv_mujoco.studies.calibration import calibrate
+    from auv_mujoco.studies.comparison import OpenLoopProfile
 
     hull = cache.get("hull") or calibrate().hull
     cross = _crossval_runs(cache)
@@ -303,7 +303,7 @@ def sci(v: float, digits: int = 2) -> str:
 
 
 def g4(v: float) -> str:
-    """The fluid table's number format (``auv_mujoco.mujoco.fluid_table``)."""
+    """The fluid table's number format (``auv_mujoco.studies.fluid_table``)."""
     return f"{v:.4g}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
 
 

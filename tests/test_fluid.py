@@ -10,8 +10,8 @@ import pytest
 from auv_mujoco import AUVParams, ConfigError, simulate
 from auv_mujoco.engines import AnalyticEngine, MujocoEngine
 from auv_mujoco.mujoco import FLUID, FluidHull
-from auv_mujoco.mujoco.calibration import CalibrationSettings, calibrate, hull_residual
-from auv_mujoco.mujoco.fluid import (
+from auv_mujoco.studies.calibration import CalibrationSettings, calibrate, hull_residual
+from auv_mujoco.studies.fluid import (
     apparent_inertia,
     decelerating_force,
     fluid_drag,

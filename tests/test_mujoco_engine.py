@@ -14,7 +14,7 @@ from auv_mujoco import AUVParams, ConfigError, DivergenceError, simulate
 from auv_mujoco.engines import ENGINES, MujocoEngine
 from auv_mujoco.engines.analytic import AnalyticEngine
 from auv_mujoco.mujoco import capi
-from auv_mujoco.mujoco.comparison import OpenLoopProfile, compare
+from auv_mujoco.studies.comparison import OpenLoopProfile, compare
 
 DT = 1e-3
 

@@ -1,10 +1,11 @@
-"""The MuJoCo side of the study: MJCF loading, Table 1 in MuJoCo, the fluid model.
+"""The MuJoCo plant: MJCF loading, Table 1 in MuJoCo, the applied terms.
 
 ``model`` loads ``models/*.xml`` and resolves elements by name; ``hydrodynamics``
 splits Table 1 into native MuJoCo terms and applied ones (``table1``) or sets
 MuJoCo's fluid medium (``fluid``); ``passive`` applies the terms as ``mjcb_passive``
-through ``capi`` (all of MuJoCo's process-wide C state, in one module); ``fluid`` and
-``calibration`` measure and fit the fluid model.
+through ``capi`` (all of MuJoCo's process-wide C state, in one module). The studies
+that measure and fit this plant live in :mod:`auv_mujoco.studies`; nothing here imports
+the simulator.
 """
 
 from auv_mujoco.mujoco.hydrodynamics import (

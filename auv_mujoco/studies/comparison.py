@@ -4,7 +4,7 @@ The open-loop profile is a controller like any other (a callable
 ``(t, eta, nu) -> tau``), so both engines see the same ``tau`` held over each step and
 the same disturbance sequence for the same seed (``simulate`` draws it once).
 
-    python -m auv_mujoco.mujoco.comparison [--open-loop 60] [--duration 100] [--seed 0]
+    python -m auv_mujoco.studies.comparison [--open-loop 60] [--duration 100] [--seed 0]
 
 prints the max |delta eta| table of ``docs/mujoco.md``.
 """
@@ -61,7 +61,7 @@ def tracking_errors(result) -> dict[str, float]:
 
 def main(argv=None) -> None:
     """Print max |delta eta| between the engines (table1, RK4): the open loop and the
-    closed loops of the cross-validation. ``python -m auv_mujoco.mujoco.comparison --help``."""
+    closed loops of the cross-validation. ``python -m auv_mujoco.studies.comparison --help``."""
     import argparse
 
     p = argparse.ArgumentParser(description="MuJoCo table1 vs analytic engine")

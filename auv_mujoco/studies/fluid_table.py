@@ -1,6 +1,6 @@
 """The fluid-vs-Table 1 table of ``docs/mujoco.md``, measured.
 
-    python -m auv_mujoco.mujoco.calibration [--duration 100] [--controllers hybrid,fsmc]
+    python -m auv_mujoco.studies.fluid_table [--duration 100] [--controllers hybrid,fsmc]
         [--out FILE.md]
 
 Columns: Table 1 (the analytic model, closed forms), MuJoCo ``table1``, MuJoCo
@@ -18,12 +18,12 @@ import numpy as np
 
 from auv_mujoco.engines.mujoco_engine import MujocoEngine
 from auv_mujoco.io import write_text
-from auv_mujoco.mujoco.calibration import DEFAULT_SPEEDS, calibrate, hull_residual
-from auv_mujoco.mujoco.comparison import OpenLoopProfile, compare, tracking_errors
-from auv_mujoco.mujoco.fluid import AXES, apparent_inertia, decelerating_force, rms, table1_drag
 from auv_mujoco.mujoco.hydrodynamics import FluidHull
 from auv_mujoco.params import AUVParams
 from auv_mujoco.simulate import simulate
+from auv_mujoco.studies.calibration import DEFAULT_SPEEDS, calibrate, hull_residual
+from auv_mujoco.studies.comparison import OpenLoopProfile, compare, tracking_errors
+from auv_mujoco.studies.fluid import AXES, apparent_inertia, decelerating_force, rms, table1_drag
 
 __all__ = ["main", "measure"]
 
@@ -138,3 +138,7 @@ def main(argv=None) -> None:
     print(text, end="")
     if args.out:
         write_text(args.out, text)
+
+
+if __name__ == "__main__":
+    main()

@@ -3,15 +3,15 @@
 Unknowns: the hull's semi-axes (a, b, c) [m] and the drag coefficients of
 ``fluidcoef`` (blunt, slender, angular) [-]. The Kutta and Magnus lift coefficients do
 not act on pure surge, sway or yaw motion, so the damping curves cannot identify them:
-they keep MuJoCo's defaults. The residual is :func:`~auv_mujoco.mujoco.fluid.drag_residual`
+they keep MuJoCo's defaults. The residual is :func:`~auv_mujoco.studies.fluid.drag_residual`
 (fluid minus Table 1 drag per axis over a speed grid, each axis scaled by its Table 1
 drag at the top speed), minimised by a projected Levenberg–Marquardt iteration on the
 logarithms of the six unknowns (which keeps them positive), within box bounds that keep
 the hull a plausible vehicle. Every evaluation compiles the hull with MuJoCo's compiler
 and measures MuJoCo's own fluid forces.
 
-``python -m auv_mujoco.mujoco.calibration`` prints the fluid-vs-Table 1 table of
-``docs/mujoco.md`` (see :mod:`auv_mujoco.mujoco.fluid_table`).
+The fluid-vs-Table 1 table of ``docs/mujoco.md``, calibration included, is printed by
+``python -m auv_mujoco.studies.fluid_table``.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from auv_mujoco.mujoco.fluid import drag_residual, rms
 from auv_mujoco.mujoco.hydrodynamics import FluidHull, configure_fluid
 from auv_mujoco.mujoco.model import VEHICLE_MODEL, load_model, resolve_ids
 from auv_mujoco.params import AUVParams
+from auv_mujoco.studies.fluid import drag_residual, rms
 
 __all__ = ["DEFAULT_SPEEDS", "Calibration", "CalibrationSettings", "calibrate", "hull_residual"]
 
@@ -125,9 +125,3 @@ def calibrate(params: AUVParams | None = None, initial: FluidHull | None = None,
     x, r, iterations = _levenberg_marquardt(fun, x0, lo, hi, settings)
     return Calibration(initial=initial, hull=_to_hull(x, initial), residual_initial=r0,
                        residual=rms(r), iterations=iterations)
-
-
-if __name__ == "__main__":
-    from auv_mujoco.mujoco.fluid_table import main
-
-    main()
