@@ -1,4 +1,4 @@
-"""One closed loop shared by every engine and controller (SPEC §6 ``simulate``)."""
+"""One closed loop shared by every engine and controller: :func:`simulate`."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
 from auv_mujoco.engines import ENGINES, make_engine
-from auv_mujoco.errors import ConfigError, DivergenceError, short_repr
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
@@ -22,10 +23,6 @@ from auv_mujoco.versions import config_hash, versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
 
-STATE_NAMES = ("x", "y", "psi", "u", "v", "r")
-TAU_NAMES = ("tau_X", "tau_Y", "tau_N")
-
-
 def split_options(options: dict) -> tuple[dict, dict, dict]:
     """Route keyword options to (gains, scenario, engine) by field name."""
     gains, scenario, engine = {}, {}, {}
@@ -33,19 +30,6 @@ def split_options(options: dict) -> tuple[dict, dict, dict]:
     for key, value in options.items():
         (gains if key in g_names else scenario if key in s_names else engine)[key] = value
     return gains, scenario, engine
-
-
-def check_state(scenario: Scenario, n: int, t: float, eta, nu) -> None:
-    """Raise :class:`DivergenceError` naming the first non-finite or runaway variable."""
-    x = np.concatenate([eta, nu])
-    lim = (scenario.position_limit,) * 2 + (np.inf,) + (scenario.velocity_limit,) * 3
-    if np.all(np.abs(x) <= lim):
-        return
-    for name, value, bound in zip(STATE_NAMES, x, lim, strict=True):
-        if not np.isfinite(value):
-            raise DivergenceError(t, n, name, float(value), "not finite")
-        if abs(value) > bound:
-            raise DivergenceError(t, n, name, float(value), f"|{name}| > limit {bound:g}")
 
 
 def _check_arguments(engine, params, gains, options: dict) -> None:
@@ -60,20 +44,6 @@ def _check_arguments(engine, params, gains, options: dict) -> None:
     for key, value in options.items():
         if key.endswith("_path") and value is not None:
             check_path(key, value)
-
-
-def _check_tau(n: int, t: float, tau) -> np.ndarray:
-    try:
-        tau = np.asarray(tau, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigError("controller", f"returned {short_repr(tau, 60)}",
-                          "tau of 3 real numbers, shape (3,)") from None
-    if tau.shape != (3,):
-        raise ConfigError("controller", f"returned shape {tau.shape}", "tau of shape (3,)")
-    if not np.all(np.isfinite(tau)):
-        i = int(np.flatnonzero(~np.isfinite(tau))[0])
-        raise DivergenceError(t, n, TAU_NAMES[i], float(tau[i]), "control not finite")
-    return tau
 
 
 def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
@@ -155,7 +125,7 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
     for n in range(n_steps + 1):
         eta_n, nu_n = plant_engine.state()
         check_state(scenario, n, t[n], eta_n, nu_n)
-        tau_n = _check_tau(n, t[n], ctrl(t[n], eta_n, nu_n))
+        tau_n = check_tau(n, t[n], ctrl(t[n], eta_n, nu_n))
         eta[n], nu[n], tau[n] = eta_n, nu_n, tau_n
         if n < n_steps:
             plant_engine.step(tau_n, E[n])

@@ -3,7 +3,7 @@
 The kernel :func:`~auv_mujoco.compiled.kernels.run_steps` runs up to one GL block
 (``FastGL.block`` steps) at a time; between calls numpy does the block's FFT updates
 (:meth:`FastGL.commit`). Failed checks are re-raised by the pure loop's own
-``check_state`` / ``_check_tau`` on the recorded row, so messages are identical.
+``check_state`` / ``check_tau`` on the recorded row, so messages are identical.
 """
 
 from __future__ import annotations
@@ -12,11 +12,11 @@ import gc
 
 import numpy as np
 
+from auv_mujoco.checks import check_state, check_tau
 from auv_mujoco.compiled import kernels as K
 from auv_mujoco.compiled.registry import LAWS, REFERENCES
 from auv_mujoco.fractional.fast import FastGL
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.simulate import _check_tau, check_state
 
 __all__ = ["run_blocks", "run_loop"]
 
@@ -94,7 +94,7 @@ def _raise_failed_check(status, n, scenario, t, eta, nu, tau):
     if status == K.STATUS_STATE:
         check_state(scenario, n, t[n], eta[n], nu[n])
     else:
-        _check_tau(n, t[n], tau[n])
+        check_tau(n, t[n], tau[n])
     raise RuntimeError(f"compiled loop flagged step {n} but the pure check passed")
 
 

@@ -22,7 +22,7 @@ through ``MujocoEngine.check_step`` with the step's start time, so the
 :class:`~auv_mujoco.DivergenceError` is the pure loop's. The kernel keeps MuJoCo's clock
 as MuJoCo does (``time + timestep`` per step, exactly), and every block ends with
 ``check_step`` and a check that ``data.time`` is that clock (no silent reset).
-Failed state/tau checks are re-raised by ``check_state`` / ``_check_tau`` as in
+Failed state/tau checks are re-raised by ``check_state`` / ``check_tau`` as in
 :mod:`~auv_mujoco.compiled.loop`.
 
 Not covered (``registry.unsupported_reason``): ``passive="python"`` (a Python callback per
