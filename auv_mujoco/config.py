@@ -14,8 +14,9 @@ Example::
     noise_std = 1.0
 
 Unknown tables and keys are errors that suggest the closest valid name; values are
-validated by :class:`AUVParams`, :class:`ControllerGains` and :class:`Scenario`, whose
-messages name the field and the allowed range.
+validated by :class:`AUVParams`, :class:`ControllerGains` and :class:`Scenario`, and
+every error names the file, the table and the key (``study.toml: [scenario] seed``) and
+the allowed range. Values nested deeper than :data:`MAX_DEPTH` are refused.
 """
 
 from __future__ import annotations
@@ -29,9 +30,11 @@ from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.validation import MAX_NESTING, check_nesting
 
-__all__ = ["Config", "config_from_dict", "load_config"]
+__all__ = ["MAX_DEPTH", "Config", "config_from_dict", "load_config"]
 
+MAX_DEPTH = MAX_NESTING  # tables and arrays in each other; a valid file needs 3 at most
 _TABLES = {"vehicle": AUVParams, "controller": ControllerGains, "scenario": Scenario}
 
 
@@ -63,32 +66,56 @@ def _coerce(value):
     return value
 
 
+def _field(source: str, table: str, key: str | None = None) -> str:
+    """The name of a TOML field in errors: ``study.toml: [scenario] seed``."""
+    return f"{source}: [{table}]" + ("" if key is None else f" {key}")
+
+
+def _renamed(exc: ConfigError, cls, table: str, values: dict, source: str) -> ConfigError:
+    """``exc`` raised by ``cls`` for ``values``, renamed after the TOML field
+    (``Scenario.seed`` -> ``study.toml: [scenario] seed``)."""
+    prefix = cls.__name__ + "."
+    if exc.field.startswith(prefix):  # a field of the table, from the file or a default
+        name = exc.field[len(prefix):]
+    elif exc.field.startswith("perturbation.") and "plant_perturbation" in values:
+        name = "plant_" + exc.field  # AUVParams.perturbed checks plant_perturbation
+    else:
+        name = exc.field
+    return ConfigError(_field(source, table, name), exc.value, exc.expected)
+
+
 def _build(table: str, cls, values, source: str):
     if not isinstance(values, dict):
-        raise ConfigError(f"{source}[{table}]", values, "a table of key = value pairs")
+        raise ConfigError(_field(source, table), values, "a table of key = value pairs")
     names = [f.name for f in dataclasses.fields(cls)]
     for key in values:
         if key not in names:
-            raise ConfigError(f"{source}[{table}].{key}", values[key], _suggest(key, names))
+            raise ConfigError(_field(source, table, key), values[key], _suggest(key, names))
     kwargs = {k: _coerce(v) for k, v in values.items()}
     if table == "scenario" and isinstance(kwargs.get("plant_perturbation"), dict):
         kwargs["plant_perturbation"] = tuple(sorted(values["plant_perturbation"].items()))
     try:
         return cls(**kwargs)
+    except ConfigError as exc:
+        raise _renamed(exc, cls, table, values, source) from None
     except TypeError as exc:  # a value of a type the dataclass cannot even hold
-        raise ConfigError(f"{source}[{table}]", values, str(exc)) from None
+        raise ConfigError(_field(source, table), values, str(exc)) from None
 
 
 def config_from_dict(data: dict, source: str = "config") -> Config:
     """Validate a parsed configuration mapping into a :class:`Config`."""
     if not isinstance(data, dict):
         raise ConfigError(source, data, "a mapping of tables")
+    check_nesting(f"{source}: nesting", data, MAX_DEPTH)
     for table in data:
         if table not in _TABLES:
-            raise ConfigError(f"{source}[{table}]", "table", _suggest(table, _TABLES))
+            raise ConfigError(_field(source, table), "table", _suggest(table, _TABLES))
     built = {t: _build(t, cls, data.get(t, {}), source) for t, cls in _TABLES.items()}
     if built["scenario"].plant_perturbation:
-        built["vehicle"].perturbed(dict(built["scenario"].plant_perturbation))
+        try:
+            built["vehicle"].perturbed(dict(built["scenario"].plant_perturbation))
+        except ConfigError as exc:
+            raise _renamed(exc, Scenario, "scenario", data["scenario"], source) from None
     return Config(params=built["vehicle"], gains=built["controller"],
                   scenario=built["scenario"])
 
@@ -104,4 +131,7 @@ def load_config(path) -> Config:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
+    except RecursionError:  # the parser recurses once per nested inline table or array
+        raise ConfigError(f"{path}: nesting", f"<TOML nested deeper than {MAX_DEPTH}>",
+                          f"tables and arrays nested at most {MAX_DEPTH} deep") from None
     return config_from_dict(data, source=str(path))

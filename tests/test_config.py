@@ -43,20 +43,26 @@ plant_perturbation = { mass = 0.1 }
 
 
 @pytest.mark.parametrize("doc, message", [
-    ({"vehicle": {"mas": 1.0}}, r"\[vehicle\]\.mas=1\.0 .*did you mean 'mass'\?"),
-    ({"controler": {}}, r"\[controler\]=.*did you mean 'controller'\?"),
-    ({"controller": {"Ks": [1.0, 1.0]}}, r"\[controller\]\.Ks=.*did you mean 'K_s'\?"),
+    ({"vehicle": {"mas": 1.0}}, r"^config: \[vehicle\] mas=1\.0 .*did you mean 'mass'\?"),
+    ({"controler": {}}, r"^config: \[controler\]=.*did you mean 'controller'\?"),
+    ({"controller": {"Ks": [1.0, 1.0]}}, r"^config: \[controller\] Ks=.*did you mean 'K_s'\?"),
     ({"scenario": {"durration": 5.0}}, r"did you mean 'duration'\?"),
-    ({"scenario": {"zzz": 5.0}}, r"\[scenario\]\.zzz=5\.0 is invalid: expected one of"),
-    ({"vehicle": {"mass": "heavy"}}, r"AUVParams\.mass='heavy' .*a real number"),
-    ({"vehicle": {"mass": -3.0}}, r"AUVParams\.mass=-3\.0 .*> 0"),
-    ({"controller": {"mu": 2.5}}, r"ControllerGains\.mu=2\.5 .*\(0, 2\)"),
-    ({"controller": {"K1": [1.0]}}, r"ControllerGains\.K1=.*2 numbers"),
+    ({"scenario": {"zzz": 5.0}}, r"^config: \[scenario\] zzz=5\.0 is invalid: expected one of"),
+    ({"vehicle": {"mass": "heavy"}}, r"^config: \[vehicle\] mass='heavy' .*a real number"),
+    ({"vehicle": {"mass": -3.0}}, r"^config: \[vehicle\] mass=-3\.0 .*> 0"),
+    ({"controller": {"mu": 2.5}}, r"^config: \[controller\] mu=2\.5 .*\(0, 2\)"),
+    ({"controller": {"K1": [1.0]}}, r"^config: \[controller\] K1=.*2 numbers"),
     ({"controller": {"equivalent": "exact"}}, r"'discrete', 'continuous', 'paper'"),
-    ({"scenario": {"dt": 0}}, r"Scenario\.dt=0 .*\(0, 1\]"),
-    ({"scenario": {"seed": 1.5}}, r"Scenario\.seed=1\.5 .*integer"),
-    ({"scenario": {"plant_perturbation": {"mass": -2.0}}}, r"perturbation\.mass=-2\.0"),
-    ({"vehicle": 3}, r"\[vehicle\]=3 .*a table"),
+    ({"scenario": {"dt": 0}}, r"^config: \[scenario\] dt=0 .*\(0, 1\]"),
+    ({"scenario": {"seed": 1.5}}, r"^config: \[scenario\] seed=1\.5 .*integer"),
+    ({"scenario": {"plant_perturbation": {"mass": -2.0}}},
+     r"^config: \[scenario\] plant_perturbation\.mass=-2\.0"),
+    ({"vehicle": 3}, r"^config: \[vehicle\]=3 .*a table"),
+    ({"scenario": {"seed": True}}, r"^config: \[scenario\] seed=True is invalid: expected an"),
+    ({"scenario": {"dt": 0.3}}, r"^config: \[scenario\] duration=100\.0 .*whole number of "
+                                r"steps of dt=0\.3 s: the nearest are 99\.9 s"),
+    ({"scenario": {"eta0": [[[[[[[[[[[[[[[[[1.0]]]]]]]]]]]]]]]]]}},
+     r"^config: nesting=.*nested at most 16 deep"),
 ])
 def test_bad_documents_name_the_field(doc, message):
     with pytest.raises(ConfigError, match=message):

@@ -12,9 +12,18 @@ from pathlib import Path
 
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
-from auv_mujoco.render.settings import CAMERAS, RenderSettings
+from auv_mujoco.errors import AUVError
+from auv_mujoco.render.settings import (
+    CAMERAS,
+    MAX_FPS,
+    MAX_FRAME_SIDE,
+    MAX_FRAMES,
+    MAX_RENDER_WORKERS,
+    RenderSettings,
+)
 
-__all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "render_settings"]
+__all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "check_conflicts",
+           "render_settings"]
 
 DESCRIPTION = """\
 Run the study: the paper's scenario (Section 6) for each controller on each engine, plus
@@ -49,7 +58,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {message}\n")
 
 
-def _number(kind: str, minimum: float | None = None, strict: bool = True):
+def _number(kind: str, minimum: float | None = None, strict: bool = True,
+            maximum: float | None = None):
     def parse(text: str):
         try:
             value = int(text) if kind == "int" else float(text)
@@ -59,9 +69,14 @@ def _number(kind: str, minimum: float | None = None, strict: bool = True):
             raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
         if minimum is not None and (value < minimum or (strict and value == minimum)):
             raise argparse.ArgumentTypeError(f"expected {kind_name}, got {text!r}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"expected {kind_name}, got {text!r}")
         return value
 
-    bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
+    if maximum is not None:
+        bound = f" from {minimum:g} to {maximum:g}"
+    else:
+        bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
     kind_name = ("an integer" if kind == "int" else "a number") + bound
     return parse
 
@@ -114,7 +129,10 @@ def _study_options(p: argparse.ArgumentParser) -> None:
 def _output_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("output")
     g.add_argument("--out", type=Path, default=None, metavar="DIR",
-                   help="output directory (default runs/<timestamp>)")
+                   help="output directory (default: a new runs/<timestamp>); refused while "
+                        "another job writes there or if it holds earlier results")
+    g.add_argument("--overwrite", action="store_true",
+                   help="replace the earlier results in --out (default: refuse them)")
     g.add_argument("--videos", type=Path, default=None, metavar="DIR",
                    help="video directory (default videos/, or DIR/videos with --out)")
     g.add_argument("--no-video", action="store_true", help="render no video")
@@ -127,19 +145,24 @@ def _output_options(p: argparse.ArgumentParser) -> None:
 def _video_options(p: argparse.ArgumentParser) -> None:
     d = RenderSettings()
     g = p.add_argument_group("video")
-    g.add_argument("--width", type=_number("int", 16, strict=False), default=d.width,
-                   metavar="PX", help=f"pane width [px], even (default {d.width})")
-    g.add_argument("--height", type=_number("int", 16, strict=False), default=d.height,
-                   metavar="PX", help=f"pane height [px], even (default {d.height})")
-    g.add_argument("--fps", type=_number("int", 1, strict=False), default=d.fps,
-                   help=f"video frames per second (default {d.fps})")
+    side = MAX_FRAME_SIDE
+    g.add_argument("--width", type=_number("int", 16, False, side), default=d.width,
+                   metavar="PX", help=f"pane width [px], even, 16 to {side}; the panes side "
+                   f"by side at most {side} px in all (default {d.width})")
+    g.add_argument("--height", type=_number("int", 16, False, side), default=d.height,
+                   metavar="PX", help=f"pane height [px], even, 16 to {side} (default "
+                   f"{d.height})")
+    g.add_argument("--fps", type=_number("int", 1, False, MAX_FPS), default=d.fps,
+                   help=f"video frames per second, 1 to {MAX_FPS} (default {d.fps})")
     g.add_argument("--speed", type=_number("float", 0.0), default=d.speed, metavar="X",
                    help=f"playback speed, simulated seconds per video second (default "
-                        f"{d.speed:g}: a time-lapse; the reference's period is 628 s)")
+                        f"{d.speed:g}: a time-lapse; the reference's period is 628 s); a "
+                        f"video has at most {MAX_FRAMES} frames (duration / speed x fps)")
     g.add_argument("--camera", choices=CAMERAS, default=d.camera,
                    help=f"tracking camera or a camera of models/scene.xml (default {d.camera})")
-    g.add_argument("--render-workers", type=_number("int", 1, strict=False), default=None,
-                   metavar="N", help="render processes (default: one per core)")
+    g.add_argument("--render-workers", type=_number("int", 1, False, MAX_RENDER_WORKERS),
+                   default=None, metavar="N",
+                   help=f"render processes, 1 to {MAX_RENDER_WORKERS} (default: one per core)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -149,6 +172,20 @@ def build_parser() -> argparse.ArgumentParser:
     _output_options(p)
     _video_options(p)
     return p
+
+
+def check_conflicts(args: argparse.Namespace) -> None:
+    """An AUVError (one line naming both options) for options that contradict each
+    other: one would be silently ignored, or would add runs the other excludes."""
+    if args.no_video:
+        for option, given in (("--video-each", args.video_each),
+                              ("--videos", args.videos is not None)):
+            if given:
+                raise AUVError(f"{option} conflicts with --no-video (which renders no video)")
+    if args.fluid and "mujoco" not in args.engine:
+        raise AUVError(f"--fluid {','.join(args.fluid)} conflicts with --engine "
+                       f"{','.join(args.engine)}: the fluid runs are on MuJoCo (add mujoco "
+                       "to --engine, or give --fluid none)")
 
 
 def render_settings(args: argparse.Namespace) -> RenderSettings:

@@ -71,27 +71,48 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
 
 
 def prepare(args: argparse.Namespace) -> Job:
-    """Check everything that can fail before the first simulation; returns the job."""
+    """Check everything that can fail before the first simulation; returns the job.
+
+    Pure checks first (options, their conflicts, the video's size, the memory the runs
+    need), then the machine (GL backend, its off-screen limit, ffmpeg), then the output
+    directories: a bad option leaves nothing behind.
+    """
+    from auv_mujoco.render.backend import check_mujoco_gl, offscreen_limit
+    from auv_mujoco.render.settings import check_video
+    from auv_mujoco.run.cli import check_conflicts
+    from auv_mujoco.run.plan import check_memory
+
     sim_kwargs = _sim_kwargs(args)
+    check_conflicts(args)
     render = None if args.no_video else render_settings(args)
+    specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
+                       noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat)
+    workers = args.workers or os.cpu_count() or 1
+    scenario = Scenario(**{k: v for k, v in sim_kwargs.items()
+                           if k in Scenario.field_names()})
+    check_memory(specs, sim_kwargs, scenario.n_steps, workers)
     videos = None
     if render is not None:
+        # The side-by-side FSMC | hybrid video has two panes, every other video one.
+        panes = 2 if {"fsmc", "hybrid"} <= set(args.controller) else 1
+        t_end = scenario.n_steps * scenario.dt
+        check_video(render, t_end, panes=panes)
+        check_mujoco_gl()  # ConfigError naming MUJOCO_GL if MuJoCo refuses its value
+        backend = select_backend()  # RenderError (one line, both backends) before any run
+        check_video(render, t_end, panes=panes, max_side=offscreen_limit(backend))
+        ffmpeg_exe()  # RenderError (one line) if the encoder is missing
         videos = args.videos or (args.out / "videos" if args.out is not None
                                  else Path("videos"))
     if args.out is not None:
         check_writable("--out", args.out)
     if videos is not None:
         check_writable("--videos", videos)
-        select_backend()  # RenderError (one line, both backends) before any run
-        ffmpeg_exe()  # RenderError (one line) if the encoder is missing
-    specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
-                       noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat)
     # Last, once every check passed: a new default directory, or the given one locked
     # for this job (refused if another job writes there or it holds earlier results).
     out = args.out if args.out is not None else new_default_directory()
     lock = claim_directory(out, "--out", overwrite=args.overwrite)
     return Job(specs=specs, sim_kwargs=sim_kwargs, out=out, videos=videos, render=render,
-               workers=args.workers or os.cpu_count() or 1, figures=not args.no_figures,
+               workers=workers, figures=not args.no_figures,
                video_each=args.video_each, quiet=args.quiet, lock=lock)
 
 

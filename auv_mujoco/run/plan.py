@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 
+from auv_mujoco.controllers import CONTROLLERS
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.report.study import RunSpec
 
-__all__ = ["NOISE_CONTROLLERS", "estimated_cost", "plan_study"]
+__all__ = ["NOISE_CONTROLLERS", "available_memory", "check_memory", "estimated_cost",
+           "estimated_peak_bytes", "plan_study"]
 
 NOISE_CONTROLLERS = ("fsmc", "hybrid")  # the paper's Fig. 7 compares these two
 # Relative cost of a run (for scheduling the longest first), per engine label.
@@ -44,3 +48,120 @@ def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: flo
 def estimated_cost(spec: RunSpec) -> float:
     """A relative cost, to start the longest runs first."""
     return _ENGINE_COST.get(spec.engine_label, 10.0) * _CONTROLLER_COST.get(spec.controller, 1.0)
+
+
+# Peak memory of a job (resident set of the main process and its simulation processes),
+# calibrated on measured runs (Linux, Python 3.11, numba-compiled loops, MuJoCo 4.0.1):
+# - one run of 2e5 and 1e6 steps, alone in a fresh process (ru_maxrss above that of a
+#   1 s run): pd 235 B/step; fsmc/hybrid 246-409 B/step on analytic, mujoco and mujoco
+#   fluid; hybrid with equivalent="paper" (two GL operators) 317-431 B/step;
+# - FastGL alone, 4e5 samples of dim 2: 171 B/step (samples, accumulator, block spectra;
+#   a memory window does not shrink it: every sample is stored);
+# - the default study (12 runs) on 1 process: 235 MiB at 1 s, 390 MiB at 100 s, 729 MiB
+#   at 300 s (735 MiB with figures), i.e. ~110 B/step held per finished run (its Result
+#   arrays: t, eta, nu, eta_d, tau) on top of the run in progress;
+# - the same on 2 processes (peak of the summed RSS of the process tree, sampled every
+#   20 ms): 588 MiB at 1 s, 811 MiB at 100 s, 1243 MiB at 300 s.
+# The model below gives 242 / 405 / 735 MiB and 642 / 844 / 1252 MiB for those jobs;
+# for 4 runs of hybrid on analytic, 1e6 steps each, 2 processes: 1842 MiB (measured 1509).
+MAIN_PROCESS_BYTES = 240 * 2**20  # imports, compiled loops, MuJoCo model
+WORKER_PROCESS_BYTES = 200 * 2**20  # each simulation process before its first run
+RUN_BYTES_PER_STEP = 240  # a run being simulated and saved (Result, disturbance, CSV)
+GL_BYTES_PER_STEP = 170  # each fractional operator's history, per run in progress
+HELD_BYTES_PER_STEP = 110  # each finished run, kept for the figures, videos and report
+
+
+def _gl_operators(spec: RunSpec, gains) -> int:
+    """Fractional operators a run keeps a full history of: D^mu e for a sliding-mode
+    law, plus D^(mu-1) e for its equivalent="paper" form."""
+    cls = CONTROLLERS.lookup(spec.controller)
+    if getattr(cls, "gl_operator", None) is None:
+        return 0
+    equivalent = dict(spec.options).get("equivalent", getattr(gains, "equivalent", None))
+    return 2 if equivalent == "paper" else 1
+
+
+def estimated_peak_bytes(specs: Sequence[RunSpec], n_steps: int, workers: int,
+                         gains=None) -> int:
+    """Peak resident memory [bytes] of simulating ``specs`` (``n_steps`` steps each) on
+    ``workers`` processes, the main process holding every finished run."""
+    parallel = workers > 1 and len(specs) > 1
+    at_once = min(workers, len(specs)) if parallel else 1
+    per_run = sorted((RUN_BYTES_PER_STEP + GL_BYTES_PER_STEP * _gl_operators(s, gains)
+                      for s in specs), reverse=True)
+    running = sum(per_run[:at_once])
+    processes = MAIN_PROCESS_BYTES + (at_once * WORKER_PROCESS_BYTES if parallel else 0)
+    return processes + n_steps * (running + HELD_BYTES_PER_STEP * len(specs))
+
+
+def _meminfo() -> dict[str, int]:
+    values = {}
+    with open("/proc/meminfo", encoding="ascii") as f:
+        for line in f:
+            name, _, rest = line.partition(":")
+            words = rest.split()
+            if words and words[0].isdigit():
+                values[name] = int(words[0]) * (1024 if words[1:] == ["kB"] else 1)
+    return values
+
+
+def _cgroup_room() -> int | None:
+    """What this process's memory cgroup (v2 or v1) still allows, if it is limited."""
+    for limit, usage in (("memory.max", "memory.current"),
+                         ("memory/memory.limit_in_bytes", "memory/memory.usage_in_bytes")):
+        try:
+            with open(f"/sys/fs/cgroup/{limit}") as f_limit, \
+                    open(f"/sys/fs/cgroup/{usage}") as f_usage:
+                cap, used = f_limit.read().strip(), f_usage.read().strip()
+        except OSError:
+            continue
+        if cap.isdigit() and used.isdigit() and int(cap) < 2**60:
+            return max(0, int(cap) - int(used))
+    return None
+
+
+def available_memory() -> int | None:
+    """Memory [bytes] a job may still use: MemAvailable of /proc/meminfo (else MemFree +
+    Buffers + Cached, else the free pages sysconf reports), capped by the memory
+    cgroup's room; None where none of these can be read."""
+    room = None
+    try:
+        info = _meminfo()
+    except (OSError, ValueError):
+        info = {}
+    if "MemAvailable" in info:
+        room = info["MemAvailable"]
+    elif "MemFree" in info:
+        room = info["MemFree"] + info.get("Buffers", 0) + info.get("Cached", 0)
+    else:
+        try:
+            room = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        except (AttributeError, OSError, ValueError):
+            room = None
+    cgroup = _cgroup_room()
+    if cgroup is not None:
+        room = cgroup if room is None else min(room, cgroup)
+    return room
+
+
+def _gib(n: float) -> str:
+    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.0f} MiB"
+
+
+def check_memory(specs: Sequence[RunSpec], sim_kwargs: dict, n_steps: int, workers: int,
+                 available: int | None = None) -> int:
+    """The job's estimated peak memory [bytes]; a ConfigError naming ``--duration`` (and
+    ``--dt``) if it exceeds the memory available (``available``, default
+    :func:`available_memory`; unknown: not checked)."""
+    need = estimated_peak_bytes(specs, n_steps, workers, sim_kwargs.get("gains"))
+    room = available_memory() if available is None else available
+    processes = min(workers, len(specs)) if workers > 1 and len(specs) > 1 else 1
+    if room is not None and need > room:
+        raise ConfigError(
+            "--duration", sim_kwargs["duration"],
+            f"a job that fits in memory: {len(specs)} runs of {n_steps} steps each "
+            f"(--duration {sim_kwargs['duration']:g} s / --dt {sim_kwargs['dt']:g} s) on "
+            f"{processes} process{'es' if processes > 1 else ''} need about {_gib(need)}, and "
+            f"{_gib(room)} is available; shorten --duration, raise --dt, lower --workers "
+            "or run fewer runs")
+    return need
