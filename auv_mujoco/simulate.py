@@ -18,7 +18,7 @@ from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.validation import check_path
+from auv_mujoco.validation import check_path, closest_name
 from auv_mujoco.versions import config_hash, versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
@@ -32,6 +32,18 @@ def split_options(options: dict) -> tuple[dict, dict, dict]:
     return gains, scenario, engine
 
 
+def _unknown_option(key: str, engine: str, known, engine_options) -> str:
+    """What an unknown keyword should have been: the closest name, or the engine that
+    has such an option."""
+    owners = [name for name in ENGINES if key in ENGINES.lookup(name).options]
+    if owners:
+        return f"an option of engine {owners[0]!r}, not of {engine!r}"
+    text = (f"a ControllerGains field, a Scenario field or an option of engine {engine!r} "
+            f"({', '.join(engine_options) or 'none'})")
+    close = closest_name(key, (*known, *engine_options))
+    return text + (f"; did you mean {close!r}?" if close else "")
+
+
 def _check_arguments(engine, params, gains, options: dict) -> None:
     """Types :func:`simulate` needs before anything is built (values: the dataclasses)."""
     if not isinstance(engine, str):
@@ -41,7 +53,11 @@ def _check_arguments(engine, params, gains, options: dict) -> None:
     if gains is not None and not isinstance(gains, ControllerGains):
         raise ConfigError("gains", gains,
                           "None or a ControllerGains, e.g. ControllerGains(alpha=5.0)")
+    known = (*ControllerGains.field_names(), *Scenario.field_names())
+    engine_options = ENGINES.lookup(engine).options
     for key, value in options.items():
+        if key not in known and key not in engine_options:
+            raise ConfigError(key, value, _unknown_option(key, engine, known, engine_options))
         if key.endswith("_path") and value is not None:
             check_path(key, value)
 

@@ -6,6 +6,7 @@ array); a vector a sequence or a 1-d numpy array. Booleans are not numbers here.
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
 import os
@@ -16,6 +17,7 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 
 __all__ = [
+    "closest_name",
     "MAX_NESTING",
     "check_choice",
     "check_finite",
@@ -101,6 +103,15 @@ def check_int(field: str, value: object, *, minimum: int | None = None) -> int:
     if minimum is not None and x < minimum:
         raise ConfigError(field, value, f"an integer >= {minimum}")
     return x
+
+
+def closest_name(name: str, choices: Iterable[str]) -> str | None:
+    """The valid name closest to a misspelt ``name`` (None if none is close)."""
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.5)
+    if not close:  # case and underscores are the usual slips: K_1, k1, Duration
+        folded = {c.replace("_", "").lower(): c for c in choices}
+        return folded.get(name.replace("_", "").lower())
+    return close[0]
 
 
 def check_choice(field: str, value: object, choices: Iterable[str]) -> str:

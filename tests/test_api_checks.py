@@ -118,3 +118,16 @@ def test_perturbed_refuses_what_is_not_a_mapping_of_names(relative, message):
         AUVParams().perturbed(relative)
     assert str(info.value) == message
     assert AUVParams().perturbed([("mass", np.float32(0.5))]).mass == 185.0 * 1.5
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"K_1": 5.0}, "K_1=5.0 is invalid: expected a ControllerGains field, a Scenario field or "
+                   "an option of engine 'analytic' (none); did you mean 'K1'?"),
+    ({"duraton": 3.0}, "did you mean 'duration'?"),
+    ({"hydrodynamics": "fluid"}, "hydrodynamics='fluid' is invalid: expected an option of "
+                                 "engine 'mujoco', not of 'analytic'"),
+])
+def test_a_misspelt_option_is_named_with_the_closest_name(kwargs, message):
+    with pytest.raises(ConfigError) as info:
+        simulate("hybrid", duration=0.01, **kwargs)
+    assert message in str(info.value)
