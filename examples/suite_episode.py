@@ -1,30 +1,29 @@
 """Run one AUV suite episode with a controller and render it off-screen.
 
     python examples/suite_episode.py --task track_circle --controller hybrid \
-        --seconds 10 --out episode.mp4          # or episode.png: a strip of frames
+        --seconds 10 --out runs/episode.mp4     # or a .png: a strip of frames
 
-MP4 goes through mediapy with imageio-ffmpeg's bundled ffmpeg; the file is written
-whole or not at all. ``MUJOCO_GL`` defaults to ``egl`` (set ``osmesa`` without EGL).
+Writes ``runs/suite_episode.mp4`` by default. MP4 goes through mediapy with
+imageio-ffmpeg's bundled ffmpeg; the file is written whole or not at all. Without a
+display and with ``MUJOCO_GL`` unset, importing the suite picks ``egl`` (else
+``osmesa``) for off-screen rendering.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo's first import
+import imageio_ffmpeg
+import mediapy
+import numpy as np
 
-import imageio_ffmpeg  # noqa: E402
-import mediapy  # noqa: E402
-import numpy as np  # noqa: E402
-
-from auv_mujoco import suite  # noqa: E402
-from auv_mujoco.controllers import CONTROLLERS  # noqa: E402
-from auv_mujoco.errors import AUVError  # noqa: E402
-from auv_mujoco.io import atomic_path  # noqa: E402
-from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
+from auv_mujoco import suite
+from auv_mujoco.controllers import CONTROLLERS
+from auv_mujoco.errors import AUVError
+from auv_mujoco.io import atomic_path
+from auv_mujoco.suite.policy import ControllerPolicy
 
 __all__ = ["main", "render_episode"]
 
@@ -50,6 +49,7 @@ def render_episode(env, policy, *, fps: float, height: int, width: int, camera: 
 
 
 def _write(path: Path, frames: np.ndarray, fps: float, strip: int) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
         if path.suffix.lower() == ".png":
             pick = np.linspace(0, len(frames) - 1, min(strip, len(frames))).round().astype(int)
@@ -65,7 +65,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--controller", choices=[*sorted(CONTROLLERS), "random"], default="hybrid")
     p.add_argument("--seconds", type=float, default=10.0, help="episode length [s]")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", type=Path, default=Path("suite_episode.mp4"), help=".mp4 or .png")
+    p.add_argument("--out", type=Path, default=Path("runs/suite_episode.mp4"),
+                   help=".mp4 or .png (default: %(default)s)")
     p.add_argument("--fps", type=float, default=20.0)
     p.add_argument("--strip", type=int, default=6, help="frames in a .png strip")
     p.add_argument("--camera", default="chase", help="a camera of models/scene.xml")

@@ -1,4 +1,4 @@
-"""dm_control task suite for the AUV (SPEC §6): ``load(task_name)`` -> ``control.Environment``.
+"""dm_control task suite for the AUV: ``load(task_name)`` -> ``control.Environment``.
 
 Tasks (``ALL_TASKS``): ``track_lissajous`` (the paper's path), ``track_noise`` (with
 the Eq. 33 disturbance), ``track_circle``, ``station_keep``. ``task_kwargs`` go to the
@@ -7,16 +7,24 @@ task factory (``random``, ``time_limit`` [s], ``noise_std`` for ``track_noise``)
 0.01, a whole number of 1 ms physics steps; ``flat_observation``...). ``policy`` runs
 the study's controllers as dm_env policies. See ``README.md`` beside this file for
 adding the domain to ``dm_control.suite``.
+
+Importing this package on a machine without a display, with ``MUJOCO_GL`` unset, sets
+``MUJOCO_GL`` to an off-screen backend (``egl``, else ``osmesa``) before dm_control is
+imported (:mod:`auv_mujoco.glenv`), so rendering works and GLFW does not warn.
 """
 
 from __future__ import annotations
 
 import inspect
 
-from auv_mujoco.errors import ConfigError
-from auv_mujoco.suite import auv
-from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD, THRUST_LIMITS
-from auv_mujoco.suite.policy import ControllerPolicy
+from auv_mujoco import glenv
+
+glenv.configure()  # before dm_control's first import: it reads MUJOCO_GL then
+
+from auv_mujoco.errors import ConfigError  # noqa: E402
+from auv_mujoco.suite import auv  # noqa: E402
+from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD, THRUST_LIMITS  # noqa: E402
+from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
 
 __all__ = [
     "ALL_TASKS",
