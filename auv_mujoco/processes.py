@@ -8,6 +8,12 @@
   the partial files it was writing (every :func:`auv_mujoco.io.atomic_path` temporary)
   and any file registered with :func:`remove_on_exit`, so a killed job leaves nothing
   half-written.
+- ``process_pool(n, main_module=False)`` starts workers that do not re-import the parent's
+  ``__main__``: spawn otherwise runs a plain script again in every worker (all of it,
+  unless guarded by ``if __name__ == "__main__":``), and a script that starts a pool at
+  its top level then breaks the pool. Only for pools whose tasks and initializer are
+  functions of importable modules (the render pool's are), since ``__main__``'s own
+  functions cannot be found in such a worker.
 - :func:`stop_pool` ends a pool's workers now (SIGTERM each; they clean up as above)
   instead of waiting for their runs to finish: what a job does on Ctrl-C or SIGTERM.
 - :class:`InterruptWatch` turns SIGTERM into the same :class:`KeyboardInterrupt` as
@@ -19,8 +25,11 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import multiprocessing.context
+import multiprocessing.spawn
 import os
 import signal
+import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -74,13 +83,66 @@ def _initialize(parent: int, initializer, initargs) -> None:
         initializer(*initargs)
 
 
-class WorkerPool(ProcessPoolExecutor):
-    """A pool of spawned processes that end with this process (see the module)."""
+# Main-module-free spawning. multiprocessing.spawn.get_preparation_data tells a new
+# process how to re-import __main__; it is wrapped once so that, only while a process of
+# a main_module=False pool is being started in this thread, that part is left out.
+_launching = threading.local()
+_MAIN_KEYS = ("init_main_from_path", "init_main_from_name")
 
-    def __init__(self, workers: int, initializer=None, initargs=()):
+
+def _preparation_data(name, _original=multiprocessing.spawn.get_preparation_data):
+    data = _original(name)
+    if getattr(_launching, "main_free", False):
+        for key in _MAIN_KEYS:
+            data.pop(key, None)
+    return data
+
+
+def _install_preparation_hook() -> None:
+    if multiprocessing.spawn.get_preparation_data is not _preparation_data:
+        multiprocessing.spawn.get_preparation_data = _preparation_data
+
+
+def _spawn_popen_class():
+    if sys.platform == "win32":
+        from multiprocessing.popen_spawn_win32 import Popen
+    else:
+        from multiprocessing.popen_spawn_posix import Popen
+    return Popen
+
+
+class _MainFreeProcess(multiprocessing.context.SpawnProcess):
+    """A spawned process that starts without re-importing the parent's ``__main__``."""
+
+    @staticmethod
+    def _Popen(process_obj):
+        _launching.main_free = True
+        try:
+            return _spawn_popen_class()(process_obj)
+        finally:
+            _launching.main_free = False
+
+
+class _MainFreeContext(multiprocessing.context.SpawnContext):
+    Process = _MainFreeProcess
+
+
+def _spawn_context(main_module: bool):
+    if main_module:
+        return multiprocessing.get_context("spawn")
+    _install_preparation_hook()
+    return _MainFreeContext()
+
+
+class WorkerPool(ProcessPoolExecutor):
+    """A pool of spawned processes that end with this process (see the module);
+    ``main_module=False``: the workers do not re-import the parent's ``__main__``."""
+
+    def __init__(self, workers: int, initializer=None, initargs=(), *,
+                 main_module: bool = True):
         self._children_before = {p.pid for p in multiprocessing.active_children()}
         self.max_workers = workers
-        super().__init__(workers, mp_context=multiprocessing.get_context("spawn"),
+        super().__init__(workers, mp_context=_spawn_context(main_module),
                          initializer=_initialize,
                          initargs=(os.getpid(), initializer, tuple(initargs)))
 
@@ -100,9 +162,14 @@ class WorkerPool(ProcessPoolExecutor):
         self.shutdown(wait=True)
 
 
-def process_pool(workers: int, initializer=None, initargs=()) -> WorkerPool:
-    """A pool of ``workers`` spawned processes that end with this process."""
-    return WorkerPool(workers, initializer, initargs)
+def process_pool(workers: int, initializer=None, initargs=(), *,
+                 main_module: bool = True) -> WorkerPool:
+    """A pool of ``workers`` spawned processes that end with this process.
+
+    ``main_module=False``: the workers do not re-import the parent's ``__main__`` (see
+    the module); every task and the initializer must then live in importable modules.
+    """
+    return WorkerPool(workers, initializer, initargs, main_module=main_module)
 
 
 def stop_pool(pool) -> None:

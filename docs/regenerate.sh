@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerate the committed sample video (videos/) and README figure (docs/figures/):
 # the main job on its defaults, then a copy of its side-by-side video and one figure.
+# Figures carry no date or version, so a rerun of the same code rewrites the same bytes.
 #   bash docs/regenerate.sh        (with the project's virtual environment active)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -110,3 +110,13 @@ def test_save_figure_is_atomic_on_failure(tmp_path, study):
     with pytest.raises(KeyboardInterrupt):
         save_figure(fig, tmp_path, "psi")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_saved_figures_are_byte_identical_on_a_rerun(tmp_path, study):
+    # A regenerated figure is the same file: no date, no version, fixed SVG ids.
+    first = save_figure(FIGURES["baselines"](study), tmp_path / "a", "baselines")
+    second = save_figure(FIGURES["baselines"](study), tmp_path / "b", "baselines")
+    for a, b in zip(first, second, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    png, svg = (p.read_bytes() for p in first)
+    assert b"Matplotlib version" not in png and b"<dc:date>" not in svg

@@ -8,19 +8,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from auv_mujoco.io import atomic_path
 
-__all__ = ["COLORS", "FORMATS", "REFERENCE_STYLE", "envelope", "new_figure", "save_figure"]
+__all__ = ["COLORS", "FORMATS", "REFERENCE_STYLE", "SVG_HASHSALT", "envelope", "new_figure",
+           "save_figure"]
 
 FORMATS = ("png", "svg")
 COLORS = {"fsmc": "#d62728", "hybrid": "#1f77b4", "pd": "#2ca02c", "hybrid-sat": "#9467bd",
           "analytic": "#1f77b4", "mujoco": "#ff7f0e", "mujoco-fluid": "#8c564b"}
 REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "reference"}
 _DPI = 110
+SVG_HASHSALT = "auv_mujoco"  # fixed salt of the SVG element ids: reproducible files
+# Metadata that would change the bytes from one run (or matplotlib release) to the next.
+_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 
 
 def new_figure(rows: int, cols: int, *, width: float = 9.0, row_height: float = 2.6,
@@ -53,14 +58,18 @@ def envelope(t: np.ndarray, y: np.ndarray, buckets: int = 600) -> tuple[np.ndarr
 
 
 def save_figure(fig: Figure, directory, name: str) -> list[Path]:
-    """Write ``name.png`` and ``name.svg`` under ``directory``, each whole or not at all."""
+    """Write ``name.png`` and ``name.svg`` under ``directory``, each whole or not at all.
+
+    The same figure gives the same bytes on every call: no date or matplotlib version
+    in the files' metadata, and the SVG's element ids hashed with a fixed salt
+    (:data:`SVG_HASHSALT`) instead of a random one.
+    """
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     paths = []
     for fmt in FORMATS:
         path = d / f"{name}.{fmt}"
-        with atomic_path(path) as tmp:
-            meta = {"Date": None} if fmt == "svg" else None  # reproducible SVG
-            fig.savefig(tmp, format=fmt, metadata=meta)
+        with atomic_path(path) as tmp, matplotlib.rc_context({"svg.hashsalt": SVG_HASHSALT}):
+            fig.savefig(tmp, format=fmt, metadata=_METADATA[fmt])
         paths.append(path)
     return paths

@@ -57,7 +57,9 @@ class VideoRenderer:
         self._env = backend_environment(self.backend)
         self._env.__enter__()
         n = self.settings.n_workers
-        self._pool = process_pool(n)
+        # The workers run only this package's functions: they need not, and must not,
+        # re-import the caller's __main__ (a plain script would run again in each).
+        self._pool = process_pool(n, main_module=False)
         try:
             for f in [self._pool.submit(ping) for _ in range(n)]:
                 f.result()
