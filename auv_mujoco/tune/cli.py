@@ -1,0 +1,277 @@
+"""``python -m auv_mujoco.tune``: which gains are best? A multi-objective study on Optuna.
+
+Each trial draws the gains of one controller family, simulates the scenario(s) and
+measures three objectives, all minimised: tracking (RMS |e| after the transient [m]),
+chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
+Optuna RDB storage (a SQLite file in --out by default): --trials is the study's total,
+so rerunning the same command continues a stopped or killed study to exactly that many
+finished trials, recomputing nothing. --workers processes share the storage; several
+machines can run the same command against one server database (--storage
+postgresql://..., each machine with its own --seed). At the end OUT holds the Pareto
+set (pareto.csv, pareto.parquet), every trial (trials.csv, trials.parquet), figures/,
+report.md and report.html (section "Which gains?": the verdict on the paper's gains and
+the best chattering-free hybrid re-run on MuJoCo) and summary.json.
+
+Examples::
+
+    python -m auv_mujoco.tune --trials 1000 --workers 2 --out runs/tune
+    python -m auv_mujoco.tune --family fsmc --range K_s=100:3000 --fix mu=1.5
+    python -m auv_mujoco.tune --seeds 0:4 --noise 0.1,10 --aggregate worst --trials 300
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tomllib
+from pathlib import Path
+
+from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.processes import InterruptWatch
+from auv_mujoco.sweep.parse import (
+    number,
+    parse_assignment,
+    parse_floats,
+    parse_names,
+    parse_seeds,
+    parse_value,
+    path_text,
+)
+from auv_mujoco.tune.objectives import AGGREGATES, OBJECTIVES
+from auv_mujoco.tune.space import FAMILIES, PARAMETERS
+from auv_mujoco.tune.spec import SAMPLERS, TuneSpec
+from auv_mujoco.validation import MAX_NESTING, check_nesting, closest_name
+
+__all__ = ["build_parser", "main", "spec_from_args"]
+
+D = TuneSpec()
+EPILOG = f"""\
+search space (defaults; each holds the paper's value):
+  {"; ".join(f"{n} {p.text()}" for n, p in PARAMETERS.items())}
+  families: {"; ".join(f"{f}: {', '.join(n)}" for f, n in FAMILIES.items())}
+
+config file: a [tune] table whose keys are the long options (underscores for dashes),
+with sub-tables [tune.ranges] (name = [low, high] or [low, high, "log"|"linear"]),
+[tune.fixed] (name = value) and [tune.perturb] (field = relative change); options
+given on the command line override the file.
+
+exit status: 0 the study holds its total; 1 it failed while running (storage lost,
+a worker died, an output could not be written); 2 bad input (nothing was run);
+130/143 interrupted (finished trials are kept: rerun the same command to continue)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):
+        self.exit(2, f"error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m auv_mujoco.tune", description=__doc__, epilog=EPILOG,
+                formatter_class=argparse.RawDescriptionHelpFormatter)
+    add = p.add_argument
+    add("--config", metavar="FILE.toml", type=path_text, help="a [tune] table (see below)")
+    add("--family", help=f"controller family: {', '.join(FAMILIES)} (default {D.family})")
+    add("--objectives", metavar="A,B", help=f"two or three of {', '.join(OBJECTIVES)} "
+        f"(default {','.join(D.objectives)})")
+    add("--range", metavar="NAME=LO:HI[:SCALE]", action="append", default=[],
+        help="search NAME in [LO, HI], SCALE log or linear (default: the parameter's); "
+        "repeatable, e.g. --range K_s=100:3000")
+    add("--fix", metavar="NAME=VALUE", action="append", default=[],
+        help="fix a searched parameter or set any ControllerGains field in every trial, "
+        "e.g. --fix mu=1.5 --fix switching=sat; repeatable")
+    add("--trials", type=number("int", 1), help=f"the study's total of finished trials "
+        f"(default {D.trials})")
+    add("--workers", type=number("int", 0), help="worker processes sharing the storage; 0 "
+        f"runs in this process (default {D.workers}; this machine has {os.cpu_count()} CPUs)")
+    add("--sampler", help=f"{', '.join(SAMPLERS)} (default {D.sampler})")
+    add("--seed", type=number("int", 0), help=f"sampler seed (default {D.seed})")
+    add("--population", type=number("int", 2),
+        help=f"NSGA-II population size (default {D.population})")
+    add("--storage", metavar="URL", help="Optuna RDB URL (default sqlite:///OUT/study.db)")
+    add("--study", metavar="NAME", help="study name in the storage (default: the family)")
+    add("--out", type=path_text, help=f"output directory (default {D.out})")
+    add("--engine", help=f"analytic or mujoco (default {D.engine})")
+    add("--duration", type=number("float", 0.0, strict=True),
+        help=f"simulated time per run [s] (default {D.duration:g})")
+    add("--dt", type=number("float", 0.0, strict=True), help=f"step [s] (default {D.dt:g})")
+    add("--reference", help=f"reference path: paper or circle (default {D.reference})")
+    add("--perturb", metavar="FIELD=R", action="append", default=[],
+        help="relative change of a Table 1 parameter in the plant only (Eq. 8), e.g. "
+        "mass=0.2; repeatable")
+    add("--t-from", type=number("float", 0.0),
+        help="start of the objectives' window [s] (default min(5, duration / 2))")
+    add("--seeds", metavar="LIST", help="disturbance seeds, e.g. 0:4,9 (default 0)")
+    add("--noise", metavar="S1,S2", help="disturbance sigma [N] per scenario (default 0.1)")
+    add("--aggregate", help=f"robust objective over seeds x noise: {', '.join(AGGREGATES)} "
+        f"(default {D.aggregate})")
+    add("--no-confirm", action="store_true",
+        help="skip re-running the best chattering-free hybrid on MuJoCo")
+    add("--report-only", action="store_true",
+        help="write the outputs of the stored study without running trials")
+    add("--no-progress", action="store_true", help="hide the progress bar")
+    return p
+
+
+_FILE_KEYS = {f for f in TuneSpec.__dataclass_fields__}
+
+
+def _load_file(path: str) -> dict:
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError("--config", path, f"a readable UTF-8 TOML file ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("--config", path, f"valid TOML ({exc})") from None
+    except RecursionError:
+        raise ConfigError("--config", path, f"TOML nested at most {MAX_NESTING} deep") \
+            from None
+    for table in data:
+        if table != "tune":
+            raise ConfigError(f"{path}: [{table}]", data[table], "only a [tune] table")
+    tune = data.get("tune", {})
+    out = {}
+    for key, value in tune.items():
+        check_nesting(f"{path}: [tune] {key}", value, MAX_NESTING)
+        if key not in _FILE_KEYS:
+            close = closest_name(key, sorted(_FILE_KEYS))
+            raise ConfigError(f"{path}: [tune] {key}", value, "one of "
+                              + ", ".join(sorted(_FILE_KEYS))
+                              + (f" (did you mean {close!r}?)" if close else ""))
+        if key in ("ranges", "fixed", "perturb") and not isinstance(value, dict):
+            raise ConfigError(f"{path}: [tune.{key}]", value, "a table of name = value")
+        if key == "seeds" and isinstance(value, str):
+            value = parse_seeds(f"{path}: [tune] seeds", value)
+        out[key] = value
+    return out
+
+
+def _ranges(texts: list[str]) -> dict:
+    out = {}
+    for text in texts:
+        name, sep, value = text.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ConfigError("--range", text, "NAME=LO:HI[:log|linear]")
+        parts = [v.strip() for v in value.split(":")]
+        try:
+            bounds = [float(parts[0]), float(parts[1])] + parts[2:] if len(parts) >= 2 \
+                else parts
+        except ValueError:
+            raise ConfigError(f"--range {name}", value, "LO:HI numbers, e.g. 100:5000") \
+                from None
+        if name in out:
+            raise ConfigError(f"--range {name}", value, "each parameter once")
+        out[name] = bounds
+    return out
+
+
+def _fixed(texts: list[str]) -> dict:
+    out = {}
+    for text in texts:
+        name, sep, value = text.partition("=")
+        name = name.strip()
+        if not sep or not name or not value.strip():
+            raise ConfigError("--fix", text, "NAME=VALUE")
+        if name in out:
+            raise ConfigError(f"--fix {name}", value, "each parameter once")
+        out[name] = parse_value(value.strip())
+    return out
+
+
+def spec_from_args(args) -> TuneSpec:
+    kwargs = _load_file(args.config) if args.config else {}
+    flags = {"family": args.family, "objectives": parse_names("--objectives", args.objectives),
+             "trials": args.trials, "workers": args.workers, "sampler": args.sampler,
+             "seed": args.seed, "population": args.population, "storage": args.storage,
+             "study": args.study, "out": args.out, "engine": args.engine,
+             "duration": args.duration, "dt": args.dt, "reference": args.reference,
+             "t_from": args.t_from, "seeds": parse_seeds("--seeds", args.seeds),
+             "noise": parse_floats("--noise", args.noise), "aggregate": args.aggregate}
+    kwargs.update({k: v for k, v in flags.items() if v is not None})
+    if args.range:
+        kwargs["ranges"] = _ranges(args.range)
+    if args.fix:
+        kwargs["fixed"] = _fixed(args.fix)
+    if args.perturb:
+        kwargs["perturb"] = dict(parse_assignment("--perturb", t, float, single=True)
+                                 for t in args.perturb)
+    if args.no_confirm:
+        kwargs["confirm"] = False
+    return TuneSpec(**kwargs)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the study of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    with InterruptWatch() as watch:
+        try:
+            return _tune(args)
+        except KeyboardInterrupt:
+            print("interrupted: finished trials are kept; rerun the same command to "
+                  "continue the study", file=sys.stderr)
+            return watch.status
+
+
+def _error(exc: BaseException, status: int) -> int:
+    print("error: " + " ".join(str(exc).split()), file=sys.stderr)
+    return status
+
+
+def _tune(args) -> int:
+    from auv_mujoco.outputs import claim_directory
+    from auv_mujoco.tune.driver import load_or_create, quiet_optuna, run_study
+    from auv_mujoco.tune.report import write_outputs
+    from auv_mujoco.tune.storage import open_storage
+
+    try:
+        spec = spec_from_args(args)
+        lock = claim_directory(spec.out, "--out", reuse=True)
+    except (AUVError, OSError) as exc:
+        return _error(exc, 2)
+    try:
+        try:
+            with quiet_optuna():
+                load_or_create(spec, open_storage(spec.storage_url))
+        except AUVError as exc:
+            return _error(exc, 2)
+        run = None
+        if not args.report_only:
+            study, run = run_study(spec, progress=not args.no_progress)
+        else:
+            import optuna
+
+            with quiet_optuna():
+                study = optuna.load_study(study_name=spec.study_name,
+                                          storage=open_storage(spec.storage_url))
+        with quiet_optuna():
+            summary = write_outputs(study, spec)
+    except (AUVError, OSError, RuntimeError) as exc:
+        return _error(exc, 1)
+    finally:
+        lock.release()
+    _print_summary(spec, summary, run)
+    return 0
+
+
+def _print_summary(spec: TuneSpec, summary: dict, run) -> None:
+    print(f"study {spec.study_name!r} ({spec.storage_url}): {summary['finished']} finished "
+          f"trials ({summary['failed']} failed), Pareto set {summary['front_size']}")
+    if run is not None and run.run:
+        print(f"this run: {run.run} trials in {run.wall_s:.1f} s on {spec.workers} "
+              f"worker(s): {run.run / run.wall_s:.2f} trials/s, "
+              f"{100 * run.sim_share:.0f} % of the workers' time inside simulation")
+    print(f"paper's gains ({summary['paper']}): {summary['verdict_text']}")
+    chosen, confirm = summary["chattering_free"], summary["mujoco_confirmation"]
+    if chosen is not None:
+        objectives = ", ".join(f"{n} {chosen[n]:.3g}" for n in spec.objectives)
+        print(f"best chattering-free hybrid: trial {chosen['trial']} ({objectives})")
+    if confirm is not None and "failure" not in confirm:
+        objectives = ", ".join(f"{n} {confirm['mujoco'][n]:.3g}" for n in spec.objectives)
+        print(f"  on MuJoCo: {objectives}")
+    elif confirm is not None:
+        print(f"  on MuJoCo: failed: {confirm['failure']}")
+    print(f"report: {spec.out / 'report.html'}")

@@ -1,0 +1,217 @@
+"""Run a study to its total: worker processes sharing one storage, resumable, exact.
+
+Every worker (a process of :func:`auv_mujoco.processes.process_pool`, or this process
+with ``workers=0``) runs ``optuna.load_study(...).optimize(...)`` against the same
+storage. Before each trial it takes the claim lock, counts the study's trials (see
+:func:`auv_mujoco.tune.storage.counted`) and either stops (the total is reached) or
+asks Optuna for the next trial, releasing the lock once the trial exists: however many
+workers run, the study never passes ``trials``. Many machines can run the same command
+against one server database; each machine's lock is its own, so there give each
+machine its own ``--seed`` and expect the count to be exact per machine, not across
+them.
+
+A rerun continues the study: finished trials are kept, never recomputed; a trial left
+running by a killed process is failed once its heartbeat is ``GRACE_S`` old and
+re-queued with the same parameters. The driver waits for such trials (and for trials
+other machines are running) until the study has ``trials`` finished ones.
+
+Seeding: worker ``i`` samples with the seed ``SeedSequence([seed, n, i])`` where ``n``
+is the number of trials in the study when the round started. With one worker, the same
+seed gives the same trials, run after run; with several, each worker's draws are
+seeded but the order in which they see each other's results is not, so the trials are
+not reproducible (their count is).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import contextlib
+import json
+import time
+import warnings
+
+import numpy as np
+
+from auv_mujoco.errors import ConfigError
+from auv_mujoco.processes import process_pool, stop_pool
+from auv_mujoco.tune.spec import TuneSpec
+from auv_mujoco.tune.storage import ClaimLock, counted, finished, open_storage
+from auv_mujoco.tune.trial import Objective, TrialFailed
+
+__all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]
+
+POLL_S = 0.5
+
+
+@contextlib.contextmanager
+def quiet_optuna():
+    """Optuna's per-trial log lines and experimental-feature warnings off."""
+    import optuna
+
+    level = optuna.logging.get_verbosity()
+    optuna.logging.set_verbosity(optuna.logging.ERROR)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        warnings.simplefilter("ignore", FutureWarning)
+        try:
+            yield
+        finally:
+            optuna.logging.set_verbosity(level)
+
+
+def make_sampler(spec: TuneSpec, existing: int = 0, index: int = 0):
+    """The spec's Optuna sampler, seeded from (seed, trials existing, worker index)."""
+    import optuna
+
+    seed = int(np.random.SeedSequence([spec.seed, existing, index]).generate_state(1)[0])
+    if spec.sampler == "tpe":
+        return optuna.samplers.TPESampler(seed=seed)
+    return optuna.samplers.NSGAIISampler(population_size=spec.population, seed=seed)
+
+
+def _normal(value):
+    return json.loads(json.dumps(value))
+
+
+def load_or_create(spec: TuneSpec, storage):
+    """The spec's study in ``storage``: created with its definition, or loaded after
+    checking that its definition is the spec's (else a ConfigError naming the field)."""
+    import optuna
+
+    study = optuna.create_study(storage=storage, study_name=spec.study_name,
+                                directions=["minimize"] * len(spec.objectives),
+                                load_if_exists=True)
+    stored = study.user_attrs.get("definition")
+    mine = _normal(spec.definition())
+    if stored is None:
+        study.set_user_attr("definition", mine)
+        return study
+    for key in mine:
+        if stored.get(key) != mine[key]:
+            raise ConfigError(f"--{key.replace('_', '-')}", mine[key],
+                              f"the value study {spec.study_name!r} in {spec.storage_url} was "
+                              f"made with ({stored.get(key)!r}): rerun with it, or choose "
+                              "another --study or --storage")
+    return study
+
+
+def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict:
+    """One worker's share of the study (see the module docstring); returns its
+    ``trials`` run, ``sim_s`` inside simulate() and ``wall_s``."""
+    import optuna
+
+    start = time.perf_counter()
+    with quiet_optuna():
+        study = optuna.load_study(study_name=spec.study_name,
+                                  storage=open_storage(spec.storage_url),
+                                  sampler=make_sampler(spec, existing, index))
+        lock = ClaimLock.for_storage(spec.storage_url, spec.out)
+        objective = Objective(spec, on_start=lock.release)
+        ran = [0]
+
+        def gate(study, trial):
+            ran[0] += 1
+            if on_trial is not None:
+                on_trial(study)
+            lock.acquire()
+            if counted(study.get_trials(deepcopy=False)) >= spec.trials:
+                study.stop()
+                lock.release()
+
+        try:
+            while True:
+                lock.acquire()
+                if counted(study.get_trials(deepcopy=False)) >= spec.trials:
+                    break
+                try:
+                    study.optimize(objective, catch=(TrialFailed,), callbacks=[gate])
+                except optuna.exceptions.UpdateFinishedTrialError:
+                    continue  # a slow trial judged stale elsewhere: its copy is queued
+                break
+        finally:
+            lock.release()
+    return {"trials": ran[0], "sim_s": objective.sim_s, "wall_s": time.perf_counter() - start}
+
+
+class StudyRun:
+    """What :func:`run_study` did: trials ``run`` now, ``sim_s`` summed over workers,
+    ``wall_s``, ``workers``."""
+
+    def __init__(self, workers: int):
+        self.workers, self.run, self.sim_s, self.wall_s, self.rounds = workers, 0, 0.0, 0.0, 0
+
+    def add(self, stats: dict) -> None:
+        self.run += stats["trials"]
+        self.sim_s += stats["sim_s"]
+
+    @property
+    def sim_share(self) -> float:
+        """Share of the workers' wall time spent inside simulate()."""
+        busy = self.wall_s * max(1, self.workers)
+        return self.sim_s / busy if busy > 0 else float("nan")
+
+
+def _progress(spec: TuneSpec, study, enabled: bool):
+    from tqdm import tqdm
+
+    done = finished(study.get_trials(deepcopy=False))
+    return tqdm(total=spec.trials, initial=done, desc=f"tune {spec.study_name}",
+                unit="trial", disable=not enabled, dynamic_ncols=True)
+
+
+def _update(bar, study, *, every: float = 0.0) -> None:
+    """Trials done and the current front size on the bar (at most once per ``every`` s)."""
+    now = time.monotonic()
+    if bar.disable or now - getattr(bar, "_auv_shown", -1e9) < every:
+        return
+    bar._auv_shown = now
+    trials = study.get_trials(deepcopy=False)
+    bar.n = finished(trials)
+    failed = sum(1 for t in trials if t.state.name == "FAIL" and "failure" in t.user_attrs)
+    bar.set_postfix(front=len(study.best_trials) if bar.n > failed else 0, failed=failed)
+    bar.refresh()
+
+
+def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyRun]:
+    """Run ``spec`` until its study holds ``spec.trials`` finished trials; returns the
+    study (loaded in this process) and what this call did."""
+    import optuna
+
+    start = time.perf_counter()
+    report = StudyRun(spec.workers)
+    with quiet_optuna():
+        study = load_or_create(spec, open_storage(spec.storage_url))
+        with _progress(spec, study, progress) as bar:
+            while True:
+                trials = study.get_trials(deepcopy=False)
+                if finished(trials) >= spec.trials:
+                    break
+                if counted(trials) >= spec.trials:  # running elsewhere, or stale
+                    time.sleep(POLL_S)
+                    optuna.storages.fail_stale_trials(study)
+                    _update(bar, study)
+                    continue
+                report.rounds += 1
+                _round(spec, study, len(trials), bar, report)
+                _update(bar, study)
+    report.wall_s = time.perf_counter() - start
+    return study, report
+
+
+def _round(spec: TuneSpec, study, existing: int, bar, report: StudyRun) -> None:
+    if spec.workers == 0:
+        report.add(run_worker(spec, 0, existing, on_trial=lambda s: _update(bar, s, every=POLL_S)))
+        return
+    pool = process_pool(spec.workers)
+    try:
+        futures = [pool.submit(run_worker, spec, i, existing) for i in range(spec.workers)]
+        pending = set(futures)
+        while pending:
+            done, pending = concurrent.futures.wait(pending, timeout=POLL_S)
+            _update(bar, study)
+        for future in futures:
+            report.add(future.result())
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
