@@ -35,14 +35,15 @@
   (``time_limit``, ``noise_std``, ``thrust_limits``, ``control_timestep``...).
 
 Why a thin wrapper of ours rather than a general dm_control converter (such as
-shimmy's ``DmControlCompatibilityV0``): a converter hands dict observations over as a
-``Dict`` space, so every user would add a flattening wrapper and lose the names of the
-parts; it leaves ``reset(seed=...)`` to replace the task's random state without a tie
-to the suite's own ``random`` seed, and renders dm_control's default free camera. Here
-the observation is one named ``Box``, a seed means the same thing in both APIs, the
-scene's cameras render off-screen, and the only new dependency is Gymnasium itself
-(about a hundred lines against a package and its own import of Gymnasium's MuJoCo
-viewer).
+shimmy's ``DmControlCompatibilityV0``, which would do the seeding the same way): a
+converter hands the dict observations over as a ``Dict`` space, so most RL code needs a
+flattening wrapper on top and the parts lose their names; its ``render_fps`` is the
+control step times 1000 (10 for a 100 Hz task) and is written into a class attribute
+shared by every instance; its module imports Gymnasium's on-screen MuJoCo viewer, and
+its dm-control extra adds h5py and imageio. Here the observation is one named ``Box``,
+the frame rate is the control rate, the scene's own cameras render off-screen at a
+checked size, a finished episode asks for ``reset()``, and the study's controllers run
+as policies (:class:`GymControllerPolicy`); the only new dependency is Gymnasium.
 """
 
 from __future__ import annotations
