@@ -81,7 +81,7 @@ with open("runs.txt", "a") as log:  # one line each time this script's body runs
     log.write("run\\n")
 result = simulate("hybrid", "analytic", duration=0.5)
 path = render_video([result], Path("videos") / "plain.mp4",
-                    RenderSettings(width=48, height=32, fps=10, speed=1.0, workers=2))
+                    RenderSettings(width=48, height=32, fps=10, speed=1.0, workers=1))
 print("wrote", path)
 """
 
