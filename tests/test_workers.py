@@ -76,7 +76,7 @@ def test_a_diverging_run_is_one_line_with_any_worker_count(tmp_path):
     config = tmp_path / "c.toml"
     config.write_text('[controller]\nequivalent = "continuous"\n')
     lines = {}
-    for workers in ("1", "3"):
+    for workers in ("1", "2"):
         out = tmp_path / f"out{workers}"
         proc = _cli([*QUICK, "--controller", "fsmc,hybrid,pd", "--duration", "2",
                      "--config", str(config), "--workers", workers, "--out", str(out)])
@@ -86,7 +86,7 @@ def test_a_diverging_run_is_one_line_with_any_worker_count(tmp_path):
         assert len(lines[workers]) == 1, proc.stderr
         assert (out / "analytic-pd" / "trajectory.csv").is_file()  # the others finished
         assert not _leftovers(out)
-    assert lines["1"] == lines["3"]
+    assert lines["1"] == lines["2"]
     assert lines["1"][0] == ("error: run analytic-fsmc: simulation diverged at t=0.003 s "
                              "(step 3): u=-5438.473367609092 (|u| > limit 1000) "
                              "(1 more of 3 runs failed)")
