@@ -1,4 +1,4 @@
-"""TOML configuration files (SPEC §6): ``[vehicle]``, ``[controller]``, ``[scenario]``.
+"""TOML configuration files: ``[vehicle]``, ``[controller]``, ``[scenario]``.
 
 Example::
 

@@ -1,4 +1,4 @@
-"""Planar AUV kinematics and dynamics (SPEC §1, paper Eqs. 1-7).
+"""Planar AUV kinematics and dynamics (paper Eqs. 1-7; docs/readings.md).
 
 Frames: ``eta = (x, y, psi)`` earth frame [m, m, rad]; ``nu = (u, v, r)`` body frame
 [m/s, m/s, rad/s]; ``tau = (X, Y, N)`` body-frame force [N, N] and moment [N m].

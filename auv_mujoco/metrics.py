@@ -1,4 +1,4 @@
-"""Tracking and chattering metrics of a run (SPEC §6 ``metrics.json``).
+"""Tracking and chattering metrics of a run (written as ``metrics.json``).
 
 Long runs have hundreds of thousands of samples, and a sweep computes these metrics
 for every run: the window is taken as views (no copies of the trajectory) and each

@@ -1,4 +1,4 @@
-"""Vehicle parameters: the paper's Table 1 (SPEC §1)."""
+"""Vehicle parameters: the paper's Table 1."""
 
 from __future__ import annotations
 

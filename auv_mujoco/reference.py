@@ -1,4 +1,4 @@
-"""Reference paths eta_d(t) with analytic derivatives (SPEC §2), earth frame."""
+"""Reference paths eta_d(t) with analytic derivatives (the paper's Section 6), earth frame."""
 
 from __future__ import annotations
 

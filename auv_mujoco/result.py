@@ -1,4 +1,4 @@
-"""The typed, time-major result of a run and its file formats (SPEC §6)."""
+"""The typed, time-major result of a run and its file formats."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The simulated scenario (SPEC §2): run length, step, seed, disturbance, reference."""
+"""The simulated scenario (the paper's Section 6): run length, step, seed, disturbance,
+reference."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The reference's whole period in closed loop, compiled vs straightforward (issue 6).
+"""The reference's whole period in closed loop, compiled vs straightforward.
 
 Targets, all measured in this one run (the machine may be shared: the load average is
 printed, and the targets are ratios or walls of this run):

@@ -1,4 +1,4 @@
-"""Grünwald–Letnikov operators: batch vs differint, streaming cost vs history (issue 6).
+"""Grünwald–Letnikov operators: batch vs differint, streaming cost vs history.
 
 Measured in this one run (the load average is printed):
 

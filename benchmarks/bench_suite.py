@@ -1,4 +1,4 @@
-"""Suite throughput: ``env.step`` against raw physics steps on the same model (issue 5).
+"""Suite throughput: ``env.step`` against raw physics steps on the same model.
 
 Rows, all measured in this one run, interleaved over ``--repeat`` rounds (best round of
 each kept; on a shared machine only ratios within one run mean anything). Rates are in

@@ -1,4 +1,4 @@
-"""Sweep throughput: one local worker vs two vs a two-worker Dask cluster (issue 7).
+"""Sweep throughput: one local worker vs two vs a two-worker Dask cluster.
 
 Target: two local workers >= 1.8x one worker on a 16-run sweep. Each mode computes the
 same 16 runs (fsmc and hybrid x 8 seeds, noise 10 N, the paper's full 628 s path at

@@ -1,4 +1,4 @@
-"""The paper scenario closed loop (issue 2): 100 s at 1 ms, sigma 0.1, seed 0."""
+"""The paper scenario closed loop: 100 s at 1 ms, sigma 0.1, seed 0."""
 
 import numpy as np
 import pytest
@@ -42,7 +42,7 @@ def test_paper_hybrid_sign_leaves_a_steady_offset(runs):
 
 def test_switching_chatters_in_both_sliding_laws(runs):
     # The paper's claim that the hybrid removes chattering does not hold with sign(s):
-    # the +/-K_s switching stays (SPEC §4); measured, not assumed.
+    # the +/-K_s switching stays (docs/readings.md); measured, not assumed.
     for key in ("fsmc", "hybrid"):
         assert runs[key].metrics(t_from=1.0)["hf_power_fraction"] > 0.9
 

@@ -1,4 +1,4 @@
-"""The compiled (numba) closed loop against the pure-numpy reference loop (issue 6)."""
+"""The compiled (numba) closed loop against the pure-numpy reference loop."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The compiled MuJoCo closed loop against the pure-Python MuJoCo loop (issues 3 and 6)."""
+"""The compiled MuJoCo closed loop against the pure-Python MuJoCo loop."""
 
 import mujoco
 import numpy as np

@@ -1,4 +1,4 @@
-"""TOML configuration files (issue 8, SPEC §6)."""
+"""TOML configuration files."""
 
 import pytest
 

@@ -359,3 +359,31 @@ def test_discrete_equivalent_keeps_the_predicted_surface():
     np.testing.assert_allclose(surfaces[1:], surfaces[:-1], rtol=1e-6,
                                atol=1e-6 * np.max(np.abs(surfaces)))
     assert np.max(np.abs(surfaces)) > 1.0
+
+
+# --- gains: the paper's Section 6 values and the accepted edges ------------------------------
+def test_default_gains_are_section_6():
+    g = ControllerGains()
+    assert (g.alpha, g.mu) == (10.0, 1.5)
+    assert (g.K_s, g.K1, g.K2, g.K3) == ((1000.0, 1000.0), (400.0, 400.0), (500.0, 500.0),
+                                         (20.0, 20.0))
+    assert (g.surface, g.equivalent, g.hybrid_sign, g.yaw, g.switching) == (
+        "rl", "discrete", "+", "free", "sign")
+    assert (g.yaw_kp, g.yaw_kd, g.boundary_layer) == (50.0, 50.0, 1.0)
+    assert g.saturation is None and g.memory_window is None
+
+
+def test_gains_accept_their_edges():
+    g = ControllerGains(yaw_kp=0.0, yaw_kd=0.0, memory_window=1, mu=1.999, alpha=1e-6)
+    assert (g.yaw_kp, g.yaw_kd, g.memory_window) == (0.0, 0.0, 1)
+    assert ControllerGains(saturation=(1.0, 2.0, 3.0)).saturation == (1.0, 2.0, 3.0)
+
+
+def test_gains_replace():
+    from auv_mujoco.errors import ConfigError
+
+    assert ControllerGains().replace(alpha=3.0).alpha == 3.0
+    with pytest.raises(ConfigError, match="bogus"):
+        ControllerGains().replace(bogus=1.0)
+    with pytest.raises(ConfigError, match="a_field"):
+        ControllerGains().replace(z_field=1.0, a_field=2.0)  # the first name, sorted

@@ -1,4 +1,4 @@
-"""Kinematics and dynamics invariants (SPEC §1)."""
+"""Kinematics and dynamics invariants (Eqs. 1-7)."""
 
 import math
 
@@ -209,9 +209,14 @@ LINEAR = AUVParams(X_uu=0.0, Y_vv=0.0, N_rr=0.0)
 
 
 def _rk4_kernel(params, x, force, h):
-    x = np.array(x, float)
-    K.rk4_step(vehicle_array(params), x, *force, h, np.empty((4, 6)), np.empty(6))
-    return x
+    # state and scratch are views of larger buffers: the kernel (compiled without bounds
+    # checks) must not write past them
+    guard = 123.0
+    xb, kb, yb = np.full(8, guard), np.full((5, 6), guard), np.full(8, guard)
+    xb[:6] = x
+    K.rk4_step(vehicle_array(params), xb[:6], *force, h, kb[:4], yb[:6])
+    assert np.all(xb[6:] == guard) and np.all(kb[4] == guard) and np.all(yb[6:] == guard)
+    return xb[:6].copy()
 
 
 def _rk4_numpy(params, x, force, h):

@@ -1,4 +1,4 @@
-"""FastGL (exact streaming GL by blocked FFT) against the direct full-memory sum (SPEC §3)."""
+"""FastGL (exact streaming GL by blocked FFT) against the direct full-memory sum (Eqs. 30-31)."""
 
 import importlib.util
 import math
@@ -189,3 +189,17 @@ def test_differint_convolves_circularly_ours_does_not():
     assert abs(ours[k] - exact) <= TOL * np.abs(terms).sum()  # rounding of the terms only
     assert abs(theirs[k] - exact) > 1.0 * abs(exact)  # circular wrap corrupts the interior
     assert theirs[-1] == pytest.approx(ours[-1], rel=1e-9)  # the last sample does not wrap
+
+
+def test_reserve_grows_only_when_needed():
+    gl = FastGL(1.5, 1e-3, dim=2, capacity=8)
+    samples = gl.samples
+    gl.reserve(8)  # already room: the very same buffers (kernels may hold them)
+    assert gl.samples is samples and gl.samples.shape == (2, 8)
+    gl.reserve(3)
+    assert gl.samples is samples
+    gl.reserve(20)
+    assert gl.samples.shape[1] >= 20 and gl.accumulator.shape[1] == 3 * gl.samples.shape[1]
+    x = np.random.default_rng(5).normal(size=(20, 2))
+    out = np.array([gl.push(v) for v in x])
+    np.testing.assert_allclose(out, grunwald_letnikov(x, 1.5, 1e-3), rtol=1e-12, atol=1e-9)

@@ -1,4 +1,4 @@
-"""Faults provoked for real (issue 8): each ends in one line, a non-zero exit code, no
+"""Faults provoked for real: each ends in one line, a non-zero exit code, no
 half-written output, and keeps finished results."""
 
 import contextlib

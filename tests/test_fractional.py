@@ -1,4 +1,4 @@
-"""Grünwald–Letnikov operator against closed forms and its own identities (SPEC §3)."""
+"""Grünwald–Letnikov operator against closed forms and its own identities (Eqs. 30-31)."""
 
 from math import gamma
 
@@ -270,3 +270,13 @@ def test_kernel_push_with_block_updates_meets_the_closed_form(mu, k):
     np.testing.assert_allclose(out[[500, 1000], 1], -2.0 * exact, rtol=2e-3)
     direct = grunwald_letnikov(np.stack([t**k, -2.0 * t**k], axis=1), mu, h)
     np.testing.assert_allclose(out, direct, rtol=1e-10, atol=1e-10 * np.max(np.abs(direct)))
+
+
+def test_order_range_is_open_zero_to_two():
+    from auv_mujoco.fractional import check_order
+
+    for mu in (1e-9, 0.5, 1.0, 1.5, 1.999):
+        assert check_order(mu) == mu
+    for mu in (0.0, -0.5, 2.0, 2.5):
+        with pytest.raises(ConfigError, match=r"\(0, 2\)"):
+            check_order(mu)

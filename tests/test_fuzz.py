@@ -1,4 +1,4 @@
-"""Property-based fuzzing of configurations and inputs through the public API (issue 8).
+"""Property-based fuzzing of configurations and inputs through the public API.
 
 No exception escapes except the documented ones (ConfigError, DivergenceError), and each
 ConfigError message names the offending field.
@@ -141,3 +141,53 @@ def test_cli_options_fail_only_with_one_line_naming_the_option(tmp_path_factory,
     assert last.startswith(("error:", "usage:")) or ": error: " in last
     named = [opt for opt in CLI_OPTIONS if opt in last] or ["unrecognized arguments"]
     assert any(n in last for n in named), last
+
+
+VIDEO_OPTIONS = ["--width", "--height", "--fps", "--speed", "--render-workers", "--duration",
+                 "--dt", "--camera"]
+video_values = st.one_of(
+    st.sampled_from(["16", "15", "64", "641", "8192", "8200", "16384", "16386", "100000",
+                     "1e-9", "0.03", "0.5", "10", "240", "241", "1000000", "0", "-2",
+                     "nan", "inf", "abc", "track", "drone", "1", "2", "0.3", "257"]),
+    st.integers(-10, 20000).map(str), st.floats(1e-12, 1e6).map(repr))
+video_argvs = st.lists(st.tuples(st.sampled_from(VIDEO_OPTIONS), video_values),
+                       max_size=4).map(lambda pairs: [tok for pair in pairs for tok in pair])
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
+@given(video_argvs, st.booleans(), st.booleans())
+def test_prepare_checks_video_options_with_one_line(tmp_path_factory, argv, pair, conflict):
+    """The real checks phase (``prepare``), videos on: a bad value is exit 2 and one line
+    naming its option; a good one is a prepared job. Nothing is simulated: ``run_job``
+    only records the job."""
+    import contextlib
+    import io
+
+    from auv_mujoco import run as run_module
+
+    out = tmp_path_factory.mktemp("video") / "out"
+    extra = ["--controller", "fsmc,hybrid" if pair else "hybrid"]
+    extra += ["--video-each", "--no-video"] if conflict else []
+    err, jobs = io.StringIO(), []
+    original = run_module.run_job
+    run_module.run_job = jobs.append
+    try:
+        with contextlib.redirect_stderr(err):
+            status = run_module.main([*argv, *extra, "--out", str(out)])
+    finally:
+        run_module.run_job = original
+    text = err.getvalue()
+    if status == 0:
+        assert not text and len(jobs) == 1 and jobs[0].render is not None
+        job = jobs[0]
+        n_steps = Scenario(duration=job.sim_kwargs["duration"], dt=job.sim_kwargs["dt"]).n_steps
+        panes = 2 if pair else 1
+        assert job.render.width * panes <= 16384 and job.render.height <= 16384
+        assert job.render.width * panes * job.render.height <= 139264 * 256
+        assert n_steps * job.sim_kwargs["dt"] / job.render.speed * job.render.fps < 100_000
+        return
+    assert status == 2, text
+    assert text.count("\n") == 1 and text.startswith("error: ") and "Traceback" not in text
+    named = [o for o in [*VIDEO_OPTIONS, "--video-each"] if o in text]
+    assert named, text
+    assert not out.exists() or not [p for p in out.iterdir() if p.is_dir()]

@@ -10,9 +10,12 @@ import pytest
 from auv_mujoco import AUVParams
 from auv_mujoco.dynamics import earth_acceleration_split
 from auv_mujoco.engines import make_engine
+from auv_mujoco.errors import ConfigError
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import (
     COEF_NAMES,
     DISTURBANCE,
+    FluidHull,
     applied_force,
     table1_split,
 )
@@ -134,3 +137,93 @@ def test_disturbance_slot_and_names():
     engine = make_engine("mujoco", P, 1e-3, passive="python")
     engine.forces.set_disturbance((1.0, 2.0, 3.0))
     np.testing.assert_array_equal(engine.forces.coefficients[DISTURBANCE], [1.0, 2.0, 3.0])
+
+
+@pytest.mark.parametrize("mode, armature, damping, poly, gear_y", [
+    ("table1", (30.0, 30.0, 30.0), (70.0, 70.0, 50.0), 100.0, S_V),
+    ("fluid", (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 1.0),
+])
+def test_model_fields_of_each_mode(mode, armature, damping, poly, gear_y):
+    engine = make_engine("mujoco", P, 1e-3, hydrodynamics=mode)
+    model, ids = engine.model, engine.ids
+    dofs = list(ids.dof)
+    np.testing.assert_allclose(model.dof_armature[dofs], armature, rtol=1e-15)
+    np.testing.assert_allclose(model.dof_damping[dofs], damping, rtol=1e-15)
+    np.testing.assert_allclose(model.dof_dampingpoly[dofs], [[0, 0], [0, 0], [poly, 0]])
+    gear_x = 1.0
+    np.testing.assert_allclose(model.actuator_gear[list(ids.actuators)],
+                               [[gear_x, 0, 0, 0, 0, 0], [0, gear_y, 0, 0, 0, 0],
+                                [0, 0, 0, 0, 0, 1]], rtol=1e-15)
+    assert model.body_mass[ids.body] == 185.0 and model.body_inertia[ids.body, 2] == 50.0
+    assert tuple(model.opt.gravity) == (0.0, 0.0, 0.0)
+    fluid = mode == "fluid"
+    assert (model.opt.density, model.opt.viscosity) == ((1000.0, 0.0009) if fluid else (0, 0))
+
+
+def test_actuators_accelerate_as_the_analytic_model():
+    # tau through the actuators (gear s_v on sway) gives eta_ddot = a0 + R M^-1 tau
+    psi, nu, tau = 0.6, np.array([0.3, -0.2, 0.1]), np.array([40.0, -25.0, 6.0])
+    a0, Q = earth_acceleration_split(P, np.array([0.0, 0.0, psi]), nu)
+    engine = make_engine("mujoco", P, 1e-3)
+    engine.reset((0.0, 0.0, psi), nu)
+    engine.apply(tau, (0.0, 0.0, 0.0))
+    engine.forward()
+    np.testing.assert_allclose(engine.data.qacc, a0 + Q @ tau, rtol=1e-10, atol=1e-12)
+    engine.apply((0.0, 0.0, 0.0), tau)  # the same as a disturbance E
+    engine.forward()
+    np.testing.assert_allclose(engine.data.qacc, a0 + Q @ tau, rtol=1e-10, atol=1e-12)
+
+
+def test_fluid_mode_is_a_bare_rigid_body_at_rest():
+    engine = make_engine("mujoco", P, 1e-3, hydrodynamics="fluid")
+    engine.reset((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    engine.apply((37.0, -18.5, 5.0), (0.0, 0.0, 0.0))
+    engine.forward()
+    np.testing.assert_allclose(engine.data.qacc, [37.0 / 185.0, -18.5 / 185.0, 5.0 / 50.0],
+                               rtol=1e-10)
+
+
+def test_fluid_hull_validation():
+    hull = FluidHull(semi_axes=[1, 0.5, 0.5])
+    assert hull.semi_axes == (1.0, 0.5, 0.5) and isinstance(hull.semi_axes, tuple)
+    assert FluidHull().fluidcoef == (0.5, 0.25, 1.5, 1.0, 1.0)
+    assert FluidHull(fluidcoef=(0, 0, 0, 0, 0)).fluidcoef == (0.0,) * 5
+    for bad in (dict(semi_axes=(1.0, 0.0, 0.5)), dict(semi_axes=(1.0, -0.2, 0.5)),
+                dict(semi_axes=(1.0, 0.5)), dict(fluidcoef=(0.5, -0.25, 1.5, 1.0, 1.0)),
+                dict(fluidcoef=(0.5, 0.25, 1.5, 1.0))):
+        with pytest.raises(ConfigError, match="FluidHull"):
+            FluidHull(**bad)
+
+
+def test_two_vehicles_at_once_each_get_their_own_terms():
+    kinds = ("compiled", "python")
+    engines = [make_engine("mujoco", P, 1e-3, passive=k) for k in kinds]
+    states = [(0.7, (0.3, -0.2, 0.4)), (-2.9, (-1.1, 0.6, -0.8))]
+    for engine, (psi, w) in zip(engines, states, strict=True):
+        engine.forces.coefficients[:] = COEF
+        engine.data.qpos[list(engine.ids.qpos)] = (1.0, 2.0, psi)
+        engine.data.qvel[list(engine.ids.dof)] = w
+    natives = []
+    for engine in engines:
+        mujoco.mj_forward(engine.model, engine.data)
+        natives.append(engine.data.qfrc_passive[list(engine.ids.dof)].copy())
+    with engines[0].forces.installed(), engines[1].forces.installed():
+        assert capi.active_vehicles() == 2
+        for engine, native, (psi, w) in zip(engines, natives, states, strict=True):
+            mujoco.mj_forward(engine.model, engine.data)
+            np.testing.assert_allclose(engine.data.qfrc_passive[list(engine.ids.dof)] - native,
+                                       _by_hand(COEF, psi, *w), rtol=1e-13, atol=1e-14)
+        with pytest.raises(RuntimeError, match="already stepping"):  # one row per mjData
+            with capi.passive_hook(engines[0].forces.data_address, object(), (0,) * 8):
+                pass
+    assert capi.active_vehicles() == 0 and mujoco.get_mjcb_passive() is None
+
+
+def test_warning_handler_is_installed_and_restored():
+    before = mujoco.get_mju_user_warning()
+    with capi.warnings_captured():
+        assert mujoco.get_mju_user_warning() is capi._on_warning
+        with capi.warnings_captured():
+            pass
+        assert mujoco.get_mju_user_warning() is capi._on_warning  # counted, not removed
+    assert mujoco.get_mju_user_warning() is before

@@ -1,6 +1,6 @@
 """The MuJoCo engine: exact Table 1 against the analytic engine, interface, callbacks.
 
-Default suite: the 60 s open loop (issue 3's tolerance 1e-9) and 3 s closed loops for
+Default suite: the 60 s open loop (tolerance 1e-9) and 3 s closed loops for
 FSMC and hybrid (tolerance 1e-6). The 100 s closed loops are ``@pytest.mark.slow``.
 """
 

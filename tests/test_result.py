@@ -1,4 +1,4 @@
-"""Result file formats and metrics (SPEC §6)."""
+"""Result file formats and metrics."""
 
 import json
 

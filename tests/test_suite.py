@@ -1,4 +1,4 @@
-"""The dm_control suite (issue 5), after dm_control's own ``suite_test.py``.
+"""The dm_control suite, after dm_control's own ``suite_test.py``.
 
 Episodes are shortened with ``task_kwargs={"time_limit": ...}`` to keep the file fast.
 """
@@ -16,10 +16,8 @@ import imageio_ffmpeg
 import mujoco
 import numpy as np
 import pytest
-from dm_control.rl import control
-from dm_control.viewer import runtime
 
-from auv_mujoco import suite
+from auv_mujoco import suite  # first: it picks the off-screen GL backend
 from auv_mujoco.controllers import ControllerGains, make_controller
 from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
@@ -57,6 +55,8 @@ def _trajectory(env, policy, episodes=2):
 
 
 def test_all_tasks_are_registered():
+    from dm_control.rl import control
+
     assert TASKS == ("track_lissajous", "track_noise", "track_circle", "station_keep")
     assert set(suite.TASKS_BY_TAG["benchmarking"]) == set(TASKS)
     for task in TASKS:
@@ -343,7 +343,8 @@ def test_hybrid_tracks_the_paper_path_far_better_than_random():
 
 
 def test_clipping_the_first_step_spike_leaves_an_offset():
-    """SPEC §4's RL-type spike: with 3 kN limits the hybrid never recovers the circle."""
+    """The RL-type surface's first-step spike: with 3 kN limits the hybrid never recovers
+    the circle."""
     ends = {}
     for limits in (None, (3000.0, 3000.0, 500.0)):
         env = _load("track_circle", seed=0, time_limit=10.0, thrust_limits=limits)
@@ -374,8 +375,12 @@ def test_policy_checks_its_controller_and_observations():
         ControllerPolicy(flat, "pd")(flat.reset())
 
 
+@pytest.mark.filterwarnings("ignore:.*DISPLAY environment variable is missing")
 def test_viewer_runtime_runs_the_policy_like_run_episode():
-    """What ``viewer.launch(env, policy)`` drives, without a window."""
+    """What ``viewer.launch(env, policy)`` drives, without a window (dm_control's viewer
+    starts GLFW when imported, hence the warning filter on a headless machine)."""
+    from dm_control.viewer import runtime
+
     env = _load("track_lissajous", seed=4, time_limit=1.0)
     rt = runtime.Runtime(env, ControllerPolicy(env, "hybrid"))
     errors = []

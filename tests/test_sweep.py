@@ -1,4 +1,4 @@
-"""Issue 7: robustness sweeps — grid validation, hashing, resume, local pool vs Dask."""
+"""Robustness sweeps — grid validation, hashing, resume, local pool vs Dask."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Every invalid field raises a ConfigError (a ValueError) naming it (issue 2)."""
+"""Every invalid field raises a ConfigError (a ValueError) naming it."""
 
 import math
 

@@ -1,9 +1,9 @@
 """numba kernels: the analytic engine's RK4 step and the fsmc / hybrid / pd laws.
 
 Each kernel mirrors its pure-numpy reference operation by operation, in the same
-order, so that the two paths agree to rounding (SPEC §1 model: ``dynamics.py`` and
-``engines/analytic.py``; SPEC §4 laws: ``controllers/sliding.py``, ``pd.py``, ``base.py``;
-SPEC §2 references: ``reference.py``). Vectors are passed as scalars (x, y) to avoid
+order, so that the two paths agree to rounding (the model: ``dynamics.py`` and
+``engines/analytic.py``; the laws: ``controllers/sliding.py``, ``pd.py``, ``base.py``;
+the references: ``reference.py``). Vectors are passed as scalars (x, y) to avoid
 small-array allocations in the loop.
 
 Everything lives in this one module on purpose: numba's on-disk cache (``cache=True``)
@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-# Vehicle array (plant or nominal): mass terms and damping (SPEC §1).
+# Vehicle array (plant or nominal): mass terms and damping (Table 1).
 M_U, M_V, M_R, DL_U, DL_V, DL_R, DQ_U, DQ_V, DQ_R = range(9)
 VEHICLE_SIZE = 9
 # Float gains and scenario constants.
@@ -95,7 +95,7 @@ def earth_a0(P, psi, u, v, r):
         s * du + c * dv)
 
 
-# --- reference (SPEC §2) --------------------------------------------------------------
+# --- reference (Section 6) -------------------------------------------------------------
 @njit(cache=True, inline="always")
 def reference_xy(kind, RP, t):
     """(x, y) of eta_d, eta_d_dot, eta_d_ddot at t (``SineReference`` / ``CircleReference``)."""
@@ -153,7 +153,7 @@ def gl_push(xs, acc, w, head, scale, n, gx, gy, mem):
     return (gx + px) * scale, (gy + py) * scale
 
 
-# --- control laws (SPEC §4) -------------------------------------------------------------
+# --- control laws (Eqs. 11-23) --------------------------------------------------------
 @njit(cache=True, inline="always")
 def _sign(z):
     return 1.0 if z > 0.0 else (-1.0 if z < 0.0 else (0.0 if z == 0.0 else z))

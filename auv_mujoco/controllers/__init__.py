@@ -1,4 +1,5 @@
-"""Controllers behind one registry: ``"fsmc"``, ``"hybrid"``, ``"pd"`` (SPEC §4)."""
+"""Controllers behind one registry: ``"fsmc"``, ``"hybrid"``, ``"pd"`` (the paper's
+Sections 3–4, read as in docs/readings.md)."""
 
 from auv_mujoco.controllers import pd, sliding  # noqa: F401  (register the laws)
 from auv_mujoco.controllers.base import (

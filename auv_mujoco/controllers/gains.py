@@ -1,4 +1,5 @@
-"""Controller gains and options (SPEC §4); paper Section 6 values are the defaults."""
+"""Controller gains and options (Eqs. 11–23, read as in docs/readings.md); the paper's
+Section 6 values are the defaults."""
 
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ or ``g = e - e(0) - t e_dot(0)`` (Caputo type). The control is
     tau_xy = diag(m_u, m_v) R2^T (A - a0_xy) + R2^T (K_s sw(s) [+/-] u_h)
 
 where ``eta_ddot = a0 + R M^-1 tau`` is the exact split of Eqs. 5-7 and ``A`` is the
-commanded earth-frame acceleration of the chosen equivalent control (SPEC §4).
+commanded earth-frame acceleration of the chosen equivalent control (docs/readings.md, Eqs. 12–13).
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ _SWITCHING = {"sign": _sign, "sat": _sat}
 
 @register_controller("fsmc")
 class FSMCController(Controller):
-    """FSMC, ``u = u_eq + K_s sw(s)`` (Eqs. 13, 16, 21) with the SPEC's readings."""
+    """FSMC, ``u = u_eq + K_s sw(s)`` (Eqs. 13, 16, 21), read as in docs/readings.md."""
 
     hybrid = 0.0  # weight of u_h: 0 for FSMC, +1 / -1 for the hybrid
     # D^mu operator: exact full memory at near-constant cost per step (the compiled loop
@@ -94,7 +94,8 @@ class FSMCController(Controller):
 
     # Equivalent controls: each returns the commanded earth-frame acceleration A.
     def _a_discrete(self, t, eta, v_xy, g, s, D, a_d):
-        """Choose A so that the one-step prediction gives s_{n+1} = s_n (SPEC §4)."""
+        """Choose A so that the one-step prediction gives s_{n+1} = s_n (Eqs. 12–13, read
+        as in docs/readings.md)."""
         h, alpha = self.dt, self.gains.alpha
         p_d, v_d, _ = self.reference(t + h)
         H = self._gl.pending_sum()
@@ -115,8 +116,8 @@ class FSMCController(Controller):
 
 @register_controller("hybrid")
 class HybridController(FSMCController):
-    """Hybrid law ``u = u_FSMC + u_h`` (Eq. 22 with the SPEC's sign; "paper" gives
-    the printed ``u_FSMC - u_h``)."""
+    """Hybrid law ``u = u_FSMC + u_h`` (Eq. 22 with the sign read as in docs/readings.md;
+    "paper" gives the printed ``u_FSMC - u_h``)."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)

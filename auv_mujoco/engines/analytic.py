@@ -25,7 +25,7 @@ def rk4_step(params, x: np.ndarray, force: np.ndarray, h: float) -> np.ndarray:
 
 @register_engine("analytic")
 class AnalyticEngine(Engine):
-    """The SPEC §1 model, exact up to RK4's O(h^4) truncation."""
+    """The model of Eqs. 1-7, exact up to RK4's O(h^4) truncation."""
 
     def reset(self, eta0, nu0):
         self._x = np.concatenate([np.asarray(eta0, float), np.asarray(nu0, float)])

@@ -1,4 +1,4 @@
-"""Engine interface and registry: one closed loop, interchangeable plants (SPEC §5)."""
+"""Engine interface and registry: one closed loop, interchangeable plants."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ force X, sway force Y [N], yaw moment N [N m], body frame, via site gear). The
 disturbance E (body frame, Eq. 33) enters as an applied body-frame force of the
 passive callback, rotated with the vehicle at every RK4 stage, exactly like ``tau``
 in the analytic model; both are held over the step. ``state()`` reads MuJoCo's own
-state: ``eta = qpos`` and ``nu = R(psi)^T qvel`` (SPEC §5).
+state: ``eta = qpos`` and ``nu = R(psi)^T qvel`` (docs/mujoco.md).
 
 Options: ``hydrodynamics`` (``"table1"``, exact Table 1; ``"fluid"``, MuJoCo's fluid
 model), ``model_path`` (an MJCF with the vehicle's named elements; default

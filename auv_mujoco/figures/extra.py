@@ -29,7 +29,7 @@ def control_runs(study: Study) -> list[tuple[str, object]]:
 
 def _clip_start_spike(ax, results, column: int, t_steady: float) -> None:
     """Limit the y range to the signals after ``t_steady`` and say how far the start-up
-    spike (RL-type surface, SPEC §4) goes beyond it."""
+    spike (RL-type surface, docs/readings.md) goes beyond it."""
     late = np.concatenate([r.tau[r.t >= t_steady, column] for r in results])
     peak = max(float(np.abs(r.tau[:, column]).max()) for r in results)
     lo, hi = float(late.min()), float(late.max())

@@ -1,4 +1,4 @@
-"""Grünwald–Letnikov fractional derivative (SPEC §3, paper Eqs. 30-31)."""
+"""Grünwald–Letnikov fractional derivative (paper Eqs. 30-31; docs/readings.md)."""
 
 from auv_mujoco.fractional.batch import grunwald_letnikov
 from auv_mujoco.fractional.fast import FastGL, window_error_bound

@@ -34,7 +34,7 @@ def _linear_convolution(w: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 
 def grunwald_letnikov(samples, mu: float, h: float) -> np.ndarray:
-    """D^mu of uniformly sampled ``samples`` at every sample (full memory, SPEC §3).
+    """D^mu of uniformly sampled ``samples`` at every sample (full memory, paper Eqs. 30-31).
 
     ``D^mu f(t_n) ~= h^-mu sum_{j=0..n} w_j f(t_{n-j})`` with lower terminal at the
     first sample and f = 0 before it. ``samples`` has time along axis 0 (1-D or 2-D);

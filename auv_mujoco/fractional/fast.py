@@ -1,4 +1,4 @@
-"""Exact streaming Grünwald–Letnikov at near-constant cost per step (SPEC §3).
+"""Exact streaming Grünwald–Letnikov at near-constant cost per step (paper Eqs. 30-31).
 
 ``y_n = sum_{j=0..n} w_j x_{n-j}`` (full memory) by an online, non-uniformly
 partitioned convolution. With head length ``B`` and ``K`` partitions per level the lags

@@ -1,4 +1,4 @@
-"""Streaming Grünwald–Letnikov operator: one new sample in, D^mu out (SPEC §3)."""
+"""Streaming Grünwald–Letnikov operator: one new sample in, D^mu out (paper Eqs. 30-31)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Grünwald–Letnikov weights (SPEC §3, paper Eqs. 30-31)."""
+"""Grünwald–Letnikov weights (paper Eqs. 30-31; docs/readings.md)."""
 
 from __future__ import annotations
 

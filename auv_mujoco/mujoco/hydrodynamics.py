@@ -1,7 +1,7 @@
 """How the hydrodynamics reach MuJoCo: the ``table1`` split and the ``fluid`` medium.
 
 Frames: ``nu = (u, v, r)`` body frame, ``qvel = (x_dot, y_dot, r)`` earth frame,
-``nu_xy = R2(psi)^T qvel_xy`` (SPEC §1). MuJoCo integrates
+``nu_xy = R2(psi)^T qvel_xy`` (Eq. 1). MuJoCo integrates
 
     m_ref qacc_xy = qfrc_actuator_xy + qfrc_passive_xy,    m_r qacc_yaw = ...
 

@@ -1,4 +1,4 @@
-"""Loading the MJCF vehicle and resolving its elements by name, once (SPEC §5).
+"""Loading the MJCF vehicle and resolving its elements by name, once (docs/mujoco.md).
 
 ``models/auv.xml`` is the vehicle, ``models/scene.xml`` includes it and adds the seabed,
 light, cameras and markers. Every element the engine touches is reached by name:

@@ -13,7 +13,7 @@ This reading matches the paper's pattern for the hybrid in y (overshoot 0, under
 0.74): a vehicle that starts at rest behind a moving reference can only lag at first.
 
 Chattering is measured after the start-up transient (the RL-type surface gives a large
-control spike at t -> 0, SPEC §4) by :func:`steady_metrics`: the RMS amplitude of the
+control spike at t -> 0, docs/readings.md) by :func:`steady_metrics`: the RMS amplitude of the
 (X, Y) control above the metrics' 5 Hz cutoff [N], with the total variation per second.
 The relative ``hf_power_fraction`` of ``metrics.json`` cannot tell a 1 kN switching from
 a 0.1 N ripple on a near-constant control; the absolute amplitude can.

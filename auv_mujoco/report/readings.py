@@ -1,4 +1,4 @@
-"""The scenario and the SPEC readings a study used, read from its runs' metadata."""
+"""The scenario and the readings of the paper a study used, read from its runs' metadata."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def scenario_table(study: Study) -> Table:
         rows.append(("noise run sigma [N]", fmt(noise[0]) + " (FSMC and hybrid, plus sigma = 0)"))
     versions = meta.get("versions", {})
     rows.append(("versions", ", ".join(f"{k} {v}" for k, v in sorted(versions.items()))))
-    return Table("Scenario (SPEC §2)", ("setting", "value"), tuple(rows))
+    return Table("Scenario (the paper's Section 6)", ("setting", "value"), tuple(rows))
 
 
 def readings_table(study: Study) -> Table:
@@ -50,7 +50,7 @@ def readings_table(study: Study) -> Table:
                                     "memory window " + str(g.get("memory_window") or "full")),
         ("sliding surface, Eq. 11", f"s = e_dot + alpha D^mu e, alpha = {fmt(g.get('alpha'))}, "
                                     f"mu = {fmt(g.get('mu'))}, type {g.get('surface')}"),
-        ("equivalent control, Eq. 13", f"{g.get('equivalent')} (SPEC §4: 'discrete' makes "
+        ("equivalent control, Eq. 13", f"{g.get('equivalent')} ('discrete' makes "
                                        "s_(n+1) = s_n; 'paper' is Eq. 13 as printed)"),
         ("switching term", f"{g.get('switching')}(s), K_s = {g.get('K_s')} N, earth frame "
                            f"(boundary layer {fmt(g.get('boundary_layer'))} m/s when sat)"),
@@ -62,4 +62,4 @@ def readings_table(study: Study) -> Table:
         ("overshoot / undershoot", "overshoot = max(0, -min_t e_i), undershoot = "
                                    "max(0, max_t e_i), e = eta_d - eta"),
     )
-    return Table("SPEC readings used", ("item", "reading"), rows)
+    return Table("Readings of the paper used (docs/readings.md)", ("item", "reading"), rows)

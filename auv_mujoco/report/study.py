@@ -6,7 +6,7 @@ disturbance sigma or a controller option. Each run has a *role* that says what i
 - ``"paper"``: the Section 6 scenario (sigma as given, 0.1 N by default);
 - ``"noise-free"``: the same with sigma = 0, the reference the noise runs are measured from;
 - ``"noise"``: the noise run, a larger sigma (Fig. 7's robustness study);
-- ``"boundary-layer"``: the hybrid with ``sat(s / phi)`` instead of ``sign(s)`` (SPEC §4).
+- ``"boundary-layer"``: the hybrid with ``sat(s / phi)`` instead of ``sign(s)`` (docs/readings.md).
 
 The figures and the report look runs up by ``(role, engine label, controller)``.
 """
@@ -139,7 +139,7 @@ class Study:
 
 
 def save_run(directory, spec: RunSpec, result: Result) -> Path:
-    """Write one run under ``directory/spec.label``: the Result files (SPEC §6) plus
+    """Write one run under ``directory/spec.label``: the Result files plus
     ``steady_metrics.json`` and ``spec.json``; each file whole or not at all."""
     d = result.save(Path(directory) / spec.label)
     write_json(d / STEADY_FILE, steady_metrics(result))

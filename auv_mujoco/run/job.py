@@ -58,7 +58,7 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
     """simulate() keywords: the config file's (if any), overridden by explicit options."""
     kwargs = dataclasses.asdict(Scenario())
     if args.config is not None:
-        from auv_mujoco.config import load_config  # the TOML hook (SPEC §6)
+        from auv_mujoco.config import load_config  # the TOML file
 
         kwargs = load_config(args.config).simulate_kwargs()
     for option, field in (("duration", "duration"), ("dt", "dt"), ("seed", "seed"),

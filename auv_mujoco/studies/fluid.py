@@ -65,7 +65,7 @@ def decelerating_force(engine: MujocoEngine, axis: int, speed: float,
 
 def table1_drag(params: AUVParams, axis: int, speed: float) -> float:
     """Table 1 damping force [N or N m] opposing pure motion at ``speed`` on ``axis``:
-    ``d_lin s + d_quad s |s|`` (the diagonal of D(nu) nu, SPEC §1)."""
+    ``d_lin s + d_quad s |s|`` (the diagonal of D(nu) nu, Eq. 2)."""
     lin, quad = params.linear_damping[axis], params.quadratic_damping[axis]
     return float(lin * speed + quad * speed * abs(speed))
 

@@ -4,7 +4,7 @@ Reads like dm_control's ``cartpole.py``: the model, the task factories, a ``Phys
 with named accessors, the ``Task`` classes. The model is ``models/scene.xml`` with the
 MuJoCo engine's ``table1`` hydrodynamics (:mod:`auv_mujoco.mujoco`: native added mass
 and damping, the applied terms as ``mjcb_passive``, installed only while this physics
-steps or forwards), so the suite and ``engine="mujoco"`` integrate one vehicle (SPEC §5).
+steps or forwards), so the suite and ``engine="mujoco"`` integrate one vehicle (docs/mujoco.md).
 
 Frames and units: ``eta = (x, y, psi)`` earth frame [m, m, rad]; ``nu = (u, v, r)`` body
 frame [m/s, m/s, rad/s]. An action ``a`` in [-1, 1]^3 commands the body-frame
@@ -44,7 +44,7 @@ from auv_mujoco.validation import check_positive
 __all__ = ["SUITE", "TIME_LIMITS", "Physics", "StationKeep", "Track", "TrackDisturbed",
            "get_model"]
 
-# Per-task default time limits [s]: the SPEC's 100 s run, one lap of the circle.
+# Per-task default time limits [s]: the paper's 100 s run, one lap of the circle.
 TIME_LIMITS = {"track_lissajous": 100.0, "track_noise": 100.0,
                "track_circle": 2.0 * math.pi / CircleReference().omega, "station_keep": 20.0}
 _TARGET = "target"  # mocap body of models/scene.xml marking the reference
@@ -197,7 +197,7 @@ class Physics(mujoco.Physics):
 
 class Track(AUVTask):
     """Follow ``reference`` on (x, y), starting on it at t = 0, at rest, with a heading
-    drawn uniformly in [-pi, pi) (psi is free, SPEC §4)."""
+    drawn uniformly in [-pi, pi) (psi is free)."""
 
     def __init__(self, reference, random=None, limits=None):
         self.reference = reference
@@ -226,7 +226,7 @@ class Track(AUVTask):
 class TrackDisturbed(Track):
     """Track under Eq. 33's disturbance: E drawn once per control step by
     ``disturbance_sequence(n, noise_std, seed)`` with ``seed`` drawn from the task's
-    random state each episode, held over the step (SPEC §2)."""
+    random state each episode, held over the step (Eq. 33)."""
 
     def __init__(self, reference, noise_std=0.1, random=None, limits=None):
         self.noise_std = check_noise(noise_std)

@@ -49,7 +49,7 @@ class ThrustLimits:
 
     The defaults leave room for the paper's hybrid law (K_s = 1000 N, Section 6) at
     the default 10 ms control step: only its first-step spike (the RL-type surface
-    with e_dot(0) != 0, SPEC §4) can reach them. Clipping that spike harder leaves an
+    with e_dot(0) != 0, docs/readings.md) can reach them. Clipping that spike harder leaves an
     offset the law never removes; ``tests/test_suite.py`` measures both.
     """
 

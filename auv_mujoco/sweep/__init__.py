@@ -1,4 +1,4 @@
-"""Robustness sweeps at scale (issue 7): Monte Carlo over seeds, noise sigma, plant
+"""Robustness sweeps at scale: Monte Carlo over seeds, noise sigma, plant
 parameter error (Eq. 8), gains, controllers and engines, on a local process pool or an
 existing Dask cluster, resumable run by run.
 

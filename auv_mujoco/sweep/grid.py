@@ -1,4 +1,4 @@
-"""The sweep specification: which runs a robustness study makes (issue 7).
+"""The sweep specification: which runs a robustness study makes.
 
 A :class:`SweepSpec` is validated whole when it is built, so an invalid grid fails
 before any run starts, with a :class:`ConfigError` naming the field (``sweep.noise[2]``,

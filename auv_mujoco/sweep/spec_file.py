@@ -1,4 +1,4 @@
-"""Sweep configuration files (TOML), in the SPEC §6 style.
+"""Sweep configuration files (TOML), in the style of the run's configuration files.
 
 The ``[vehicle]``, ``[controller]`` and ``[scenario]`` tables are those of
 :mod:`auv_mujoco.config` (the same file works for ``python -m auv_mujoco.run``): the
