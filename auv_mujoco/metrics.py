@@ -1,4 +1,9 @@
-"""Tracking and chattering metrics of a run (written as ``metrics.json``).
+"""Tracking and chattering metrics of a run (written as ``metrics.json``), and the
+measures built on them: the steady-state chattering after the start-up transient
+(:func:`steady_metrics`: the RMS amplitude of the (X, Y) control above the 5 Hz cutoff
+[N], with the total variation per second; the relative ``hf_power_fraction`` cannot tell
+a 1 kN switching from a 0.1 N ripple on a near-constant control, the absolute amplitude
+can), the planar error norm, and the difference between two runs on one time grid.
 
 Long runs have hundreds of thousands of samples, and a sweep computes these metrics
 for every run: the window is taken as views (no copies of the trajectory) and each
@@ -10,10 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["HF_CUTOFF_HZ", "compute_metrics", "fft_length", "hf_power_fraction",
-           "total_variation_rate"]
+__all__ = ["HF_CUTOFF_HZ", "STEADY_FROM_S", "compute_metrics", "deviation", "fft_length",
+           "hf_power_fraction", "hf_rms", "rms_difference", "rms_error_norm",
+           "steady_metrics", "total_variation_rate"]
 
 HF_CUTOFF_HZ = 5.0
+STEADY_FROM_S = 5.0  # [s] start of the steady-state window (at most half the run)
 FFT_RADICES = (2, 3, 5, 7, 11)  # pocketfft's own radix passes
 FFT_EXACT_UP_TO = 4096  # shorter windows are transformed whole (cheap at any length)
 FFT_MAX_TRIM = 0.02  # never drop more than this share of a window
@@ -113,4 +120,58 @@ def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.n
         out[f"tv_tau_{name}"] = total_variation_rate(tau[:, i], span, scratch=scratch)
     del scratch
     out["hf_power_fraction"] = hf_power_fraction(tau[:, :2], dt)
+    return out
+
+
+def rms_error_norm(metrics: dict) -> float:
+    """RMS of the planar error norm, ``sqrt(rms_e_x^2 + rms_e_y^2)`` [m]."""
+    return float(np.hypot(metrics["rms_e_x"], metrics["rms_e_y"]))
+
+
+def _check_same_grid(a, b) -> None:
+    if a.t.shape != b.t.shape or not np.allclose(a.t, b.t):
+        raise ValueError("runs compared sample by sample must share one time grid")
+
+
+def deviation(a, b) -> dict[str, float]:
+    """Largest difference between two runs on one time grid: ``max_t |x_a - x_b|``,
+    the same for y and psi, and the planar ``max_t |(x, y)_a - (x, y)_b|`` [m, rad]."""
+    _check_same_grid(a, b)
+    d = a.eta - b.eta
+    return {"x": float(np.abs(d[:, 0]).max()), "y": float(np.abs(d[:, 1]).max()),
+            "psi": float(np.abs(d[:, 2]).max()), "xy": float(np.hypot(d[:, 0], d[:, 1]).max())}
+
+
+def rms_difference(a, b) -> dict[str, float]:
+    """RMS over time of the control difference ``tau_a - tau_b`` on (X, Y) [N], and the
+    same relative to the RMS of ``tau_b`` (0 = same control effort)."""
+    _check_same_grid(a, b)
+    diff = np.sqrt(np.mean((a.tau[:, :2] - b.tau[:, :2]) ** 2))
+    base = np.sqrt(np.mean(b.tau[:, :2] ** 2))
+    return {"tau": float(diff), "relative": float(diff / base) if base > 0 else float("nan")}
+
+
+def hf_rms(t: np.ndarray, tau: np.ndarray, cutoff_hz: float = HF_CUTOFF_HZ) -> float:
+    """RMS amplitude [N] of the part of the (X, Y) control above ``cutoff_hz``,
+    ``sqrt(mean_t |tau_hf(t)|^2)`` with ``tau_hf`` the FFT high-pass of ``tau``, over
+    the same samples as ``hf_power_fraction`` (the last ``fft_length(len(tau))``)."""
+    x = np.asarray(tau, float)[:, :2]
+    n = fft_length(x.shape[0])
+    x = x[x.shape[0] - n :]
+    if n < 2:
+        return 0.0
+    spectrum = np.fft.rfft(x - x.mean(axis=0), axis=0)
+    spectrum[np.fft.rfftfreq(n, float(t[1] - t[0])) <= cutoff_hz] = 0.0
+    high = np.fft.irfft(spectrum, n=n, axis=0)
+    return float(np.sqrt(np.mean(np.sum(high ** 2, axis=1))))
+
+
+def steady_metrics(result) -> dict[str, float]:
+    """Chattering metrics over ``t >= min(STEADY_FROM_S, duration / 2)``: ``hf_rms_tau``
+    [N], ``tv_tau_X``, ``tv_tau_Y`` [N/s] and ``hf_power_fraction`` [-]."""
+    t_from = min(STEADY_FROM_S, 0.5 * float(result.t[-1]))
+    m = compute_metrics(result.t, result.eta, result.eta_d, result.tau, t_from=t_from)
+    keep = result.t >= t_from
+    out = {k: m[k] for k in ("t_from", "tv_tau_X", "tv_tau_Y", "hf_power_fraction")}
+    out["hf_rms_tau"] = hf_rms(result.t[keep], result.tau[keep])
     return out

@@ -59,7 +59,7 @@ STUDY_RUNS = {  # label -> (controller, options); the paper scenario: 100 s, 1 m
 def _tracking(result) -> list[float]:
     """max |e_x|, max |e_y| [m], RMS |e| [m], HF RMS tau after 5 s [N]: the run summary's
     columns (``auv_mujoco.run.summary``)."""
-    from auv_mujoco.report.quantities import rms_error_norm, steady_metrics
+    from auv_mujoco.metrics import rms_error_norm, steady_metrics
 
     e = result.error
     return [float(np.abs(e[:, 0]).max()), float(np.abs(e[:, 1]).max()),
@@ -90,7 +90,7 @@ def measure_study(values: dict) -> None:
     from auv_mujoco import AUVParams, simulate
     from auv_mujoco.controllers import ControllerGains
     from auv_mujoco.errors import DivergenceError
-    from auv_mujoco.report.quantities import steady_metrics
+    from auv_mujoco.metrics import steady_metrics
 
     runs = {k: simulate(c, "analytic", **o) for k, (c, o) in STUDY_RUNS.items()}
     for k, r in runs.items():

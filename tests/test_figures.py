@@ -6,7 +6,7 @@ import pytest
 from auv_mujoco import simulate
 from auv_mujoco.figures import FIGURES, envelope, make_figures
 from auv_mujoco.figures.style import save_figure
-from auv_mujoco.report import RunSpec, Study
+from auv_mujoco.study import RunSpec, Study
 
 DURATION = 1.0  # [s] short runs: the figures' layout does not depend on the length
 

@@ -9,13 +9,14 @@ import numpy as np
 import pytest
 
 from auv_mujoco import Result
-from auv_mujoco.report import PAPER_FIG5, AuditThresholds, RunSpec, Study, audit, write_report
+from auv_mujoco.metrics import hf_rms
+from auv_mujoco.report import PAPER_FIG5, AuditThresholds, audit, write_report
 from auv_mujoco.report.claims import CONDITIONAL, FAILS, HOLDS, NOT_MEASURED
-from auv_mujoco.report.quantities import hf_rms, overshoot_undershoot
-from auv_mujoco.report.study import save_run
+from auv_mujoco.report.quantities import overshoot_undershoot
 from auv_mujoco.report.tables import METRIC_COLUMNS, fmt
 from auv_mujoco.run.execute import run_specs
 from auv_mujoco.run.plan import plan_study
+from auv_mujoco.study import RunSpec, Study, save_run
 
 DT = 1e-3
 

@@ -8,8 +8,8 @@ from matplotlib.figure import Figure
 from auv_mujoco.figures.paper import LOG_FLOOR, error_norm
 from auv_mujoco.figures.registry import register_figure
 from auv_mujoco.figures.style import COLORS, envelope, new_figure
-from auv_mujoco.report.quantities import STEADY_FROM_S, rms_error_norm
-from auv_mujoco.report.study import Study
+from auv_mujoco.metrics import STEADY_FROM_S, rms_error_norm
+from auv_mujoco.study import Study
 
 __all__ = ["ZOOM_WINDOW_S", "control_runs"]
 

@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 
 from auv_mujoco.figures.registry import register_figure
 from auv_mujoco.figures.style import COLORS, REFERENCE_STYLE, envelope, new_figure
-from auv_mujoco.report.study import Study
+from auv_mujoco.study import Study
 
 __all__ = ["LOG_FLOOR", "error_norm", "paper_pair"]
 

@@ -8,7 +8,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from auv_mujoco.figures.style import save_figure
-from auv_mujoco.report.study import Study
+from auv_mujoco.study import Study
 
 __all__ = ["FIGURES", "make_figures", "register_figure"]
 

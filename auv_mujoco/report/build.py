@@ -10,7 +10,6 @@ from auv_mujoco.report.claims import AuditThresholds, Verdict, audit
 from auv_mujoco.report.document import Block, Figure, Heading, Text, Video, to_markdown
 from auv_mujoco.report.html import to_html
 from auv_mujoco.report.readings import readings_table, scenario_table
-from auv_mujoco.report.study import Study
 from auv_mujoco.report.tables import (
     chattering_table,
     claims_table,
@@ -20,6 +19,7 @@ from auv_mujoco.report.tables import (
     metrics_table,
     noise_table,
 )
+from auv_mujoco.study import Study
 
 __all__ = ["FIGURE_CAPTIONS", "build_blocks", "write_report"]
 

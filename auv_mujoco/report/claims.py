@@ -10,8 +10,9 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 
-from auv_mujoco.report.quantities import deviation, overshoot_undershoot, rms_error_norm
-from auv_mujoco.report.study import Study
+from auv_mujoco.metrics import deviation, rms_error_norm
+from auv_mujoco.report.quantities import overshoot_undershoot
+from auv_mujoco.study import Study
 
 __all__ = ["CLAIMS", "AuditThresholds", "Verdict", "audit", "register_claim"]
 

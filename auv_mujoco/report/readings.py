@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from auv_mujoco.report.study import Study
 from auv_mujoco.report.tables import Table, fmt
+from auv_mujoco.study import Study
 
 __all__ = ["readings_table", "scenario_table"]
 

@@ -10,15 +10,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from auv_mujoco.metrics import deviation, rms_difference, rms_error_norm
 from auv_mujoco.report.claims import Verdict
-from auv_mujoco.report.quantities import (
-    PAPER_FIG5,
-    deviation,
-    overshoot_undershoot,
-    rms_difference,
-    rms_error_norm,
-)
-from auv_mujoco.report.study import Study
+from auv_mujoco.report.quantities import PAPER_FIG5, overshoot_undershoot
+from auv_mujoco.study import Study
 
 __all__ = [
     "CHATTER_COLUMNS",

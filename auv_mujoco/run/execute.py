@@ -18,10 +18,10 @@ from pathlib import Path
 
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import process_pool
-from auv_mujoco.report.study import RunSpec, save_run
 from auv_mujoco.result import Result
 from auv_mujoco.run.plan import estimated_cost
 from auv_mujoco.simulate import simulate
+from auv_mujoco.study import RunSpec, save_run
 
 __all__ = ["RunsFailed", "check_writable", "run_one", "run_specs"]
 

@@ -27,12 +27,13 @@ from auv_mujoco.render import (
     frame_times,
     select_backend,
 )
-from auv_mujoco.report import AuditThresholds, RunSpec, Study, audit, write_report
+from auv_mujoco.report import AuditThresholds, audit, write_report
 from auv_mujoco.run.cli import OPTION_OF_FIELD, render_settings
 from auv_mujoco.run.execute import check_writable, run_specs
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.study import RunSpec, Study
 
 __all__ = ["Job", "config_error_line", "prepare", "run_job"]
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.report.study import RunSpec
+from auv_mujoco.study import RunSpec
 
 __all__ = ["NOISE_CONTROLLERS", "available_memory", "check_memory", "estimated_cost",
            "estimated_peak_bytes", "plan_study"]

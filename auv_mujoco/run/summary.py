@@ -5,8 +5,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from auv_mujoco.report import Study, audit
-from auv_mujoco.report.quantities import rms_error_norm
+from auv_mujoco.metrics import rms_error_norm
+from auv_mujoco.report import audit
+from auv_mujoco.study import Study
 
 __all__ = ["summary_lines"]
 

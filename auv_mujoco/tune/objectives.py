@@ -4,9 +4,9 @@ Every objective is measured after the start-up transient, over ``t >= t_from`` (
 default ``min(5 s, duration / 2)``, the report's steady-state window):
 
 - ``tracking`` [m]: RMS of the planar error norm |e| = |eta_d - eta| on (x, y)
-  (:func:`auv_mujoco.report.quantities.rms_error_norm` of the run's metrics);
+  (:func:`auv_mujoco.metrics.rms_error_norm` of the run's metrics);
 - ``chattering`` [N]: RMS amplitude of the (X, Y) control above 5 Hz
-  (:func:`auv_mujoco.report.quantities.hf_rms`, the report's "HF RMS tau");
+  (:func:`auv_mujoco.metrics.hf_rms`, the report's "HF RMS tau");
 - ``effort`` [N]: RMS of the (X, Y) control, ``sqrt(mean_t |tau_xy|^2)``.
 
 The robust form of an objective is its mean (or worst value) over several scenarios
@@ -22,8 +22,7 @@ import math
 
 import numpy as np
 
-from auv_mujoco.metrics import compute_metrics
-from auv_mujoco.report.quantities import STEADY_FROM_S, hf_rms, rms_error_norm
+from auv_mujoco.metrics import STEADY_FROM_S, compute_metrics, hf_rms, rms_error_norm
 
 __all__ = ["AGGREGATES", "FLOOR", "OBJECTIVES", "UNITS", "aggregate", "default_t_from",
            "measure", "to_study_values"]

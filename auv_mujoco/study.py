@@ -19,7 +19,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from auv_mujoco.io import write_json
-from auv_mujoco.report.quantities import steady_metrics
+from auv_mujoco.metrics import steady_metrics
 from auv_mujoco.result import Result
 
 __all__ = ["ROLES", "STEADY_FILE", "RunSpec", "Study", "engine_label", "save_run"]
