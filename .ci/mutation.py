@@ -78,6 +78,7 @@ class Mutant:
     index: int  # position of the node in ast.walk order
     kind: str
     line: int
+    col: int
     description: str
     outcome: str = ""
     seconds: float = 0.0
@@ -225,7 +226,8 @@ def discover(module: str, source: str) -> list[Mutant]:
         if "pragma: no mutate" in lines[node.lineno - 1]:
             continue
         for kind, description in _kinds(node, parents.get(id(node))):
-            found.append(Mutant(module, index, kind, node.lineno, description))
+            found.append(Mutant(module, index, kind, node.lineno, node.col_offset + 1,
+                                description))
     return found
 
 
@@ -335,6 +337,21 @@ class Worker:
             os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
 
 
+def _survivors(log: Path) -> set[tuple]:
+    """(module, line, column or None, description) of the survivors an output lists."""
+    found, inside = set(), False
+    for line in log.read_text().splitlines():
+        inside = inside or line.startswith("survivors:")
+        head = line.strip().split("   | ")[0]
+        parts = head.split(": ", 1)
+        if not inside or len(parts) != 2 or ":" not in parts[0]:
+            continue
+        place = parts[0].split(":")
+        col = int(place[2]) if len(place) > 2 else None
+        found.add((place[0], int(place[1]), col, parts[1]))
+    return found
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--modules", nargs="+", default=DEFAULT_MODULES,
@@ -347,6 +364,9 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="parallel copies (default 2)")
     ap.add_argument("--timeout", type=float, help="seconds per mutant "
                     "(default: 3x the unmutated run + 30)")
+    ap.add_argument("--only", metavar="LOG", help="run only the sampled mutants listed as "
+                    "survivors in LOG, an earlier output of this script (same --seed and "
+                    "--max-mutants), e.g. after adding tests")
     ap.add_argument("--list", action="store_true", help="list the mutants, run nothing")
     args = ap.parse_args(argv)
     if os.getpriority(os.PRIO_PROCESS, 0) < 10:
@@ -357,17 +377,21 @@ def main(argv=None) -> int:
     modules = sorted({str(p.relative_to(ROOT)) for pattern in args.modules
                       for p in ROOT.glob(pattern) if p.suffix == ".py"})
     sources = {m: (ROOT / m).read_text() for m in modules}
+    only = None if args.only is None else _survivors(Path(args.only))
     plan: dict[str, list[Mutant]] = {}
     for m in modules:
         found = discover(m, sources[m])
         rng = random.Random(f"{args.seed}:{m}")  # a module's sample ignores the others
         plan[m] = (sorted(rng.sample(found, args.max_mutants), key=lambda x: x.index)
                    if args.max_mutants and len(found) > args.max_mutants else found)
+        if only is not None:
+            plan[m] = [x for x in plan[m] if (m, x.line, x.col, x.description) in only
+                       or (m, x.line, None, x.description) in only]
         print(f"{m}: {len(plan[m])} of {len(found)} mutants")
     if args.list:
         for m, mutants in plan.items():
             for x in mutants:
-                print(f"  {m}:{x.line}: {x.description}")
+                print(f"  {m}:{x.line}:{x.col}: {x.description}")
         return 0
 
     todo = [x for mutants in plan.values() for x in mutants]
@@ -377,16 +401,22 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="mutation-") as tmp:
         workers = [Worker(Path(tmp) / f"w{k}", files) for k in range(max(1, args.jobs))]
         print(f"baseline (unmutated copies): {' '.join(union)}", flush=True)
-        times = [0.0] * len(workers)
+        times: list = [None] * len(workers)
 
         def warm(k):  # also fills each copy's numba cache and bytecode
-            times[k] = workers[k].baseline(union)
+            try:
+                times[k] = workers[k].baseline(union)
+            except SystemExit as exc:  # a thread cannot end the process: report below
+                times[k] = exc
 
         warmers = [threading.Thread(target=warm, args=(k,)) for k in range(len(workers))]
         for t in warmers:
             t.start()
         for t in warmers:
             t.join()
+        for result in times:
+            if not isinstance(result, float):
+                sys.exit(str(result))
         base = max(times)
         timeout = args.timeout or 3 * base + 30
         print(f"baseline {base:.1f} s; timeout {timeout:.0f} s; {len(todo)} mutants", flush=True)
@@ -405,7 +435,8 @@ def main(argv=None) -> int:
             with lock:
                 done[0] += 1
                 print(f"[{done[0]}/{len(todo)}] {x.outcome:8s} {x.seconds:5.1f} s  "
-                      f"{x.module}:{x.line}: {x.description}  [{x.summary}]", flush=True)
+                      f"{x.module}:{x.line}:{x.col}: {x.description}  [{x.summary}]",
+                      flush=True)
 
         threads = []
         pending: queue.Queue[Mutant] = queue.Queue()
@@ -445,7 +476,7 @@ def main(argv=None) -> int:
         print("\nsurvivors:")
         for x in survivors:
             text = sources[x.module].splitlines()[x.line - 1].strip()
-            print(f"  {x.module}:{x.line}: {x.description}   | {text}")
+            print(f"  {x.module}:{x.line}:{x.col}: {x.description}   | {text}")
     return 0
 
 

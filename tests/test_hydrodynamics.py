@@ -220,10 +220,20 @@ def test_two_vehicles_at_once_each_get_their_own_terms():
 
 
 def test_warning_handler_is_installed_and_restored():
+    # runs after engines have come and gone in this process: each must have ended its
+    # capture, so a handler set now is the one replaced and then put back
     before = mujoco.get_mju_user_warning()
-    with capi.warnings_captured():
-        assert mujoco.get_mju_user_warning() is capi._on_warning
+
+    def mine(text):
+        pass
+
+    mujoco.set_mju_user_warning(mine)
+    try:
         with capi.warnings_captured():
-            pass
-        assert mujoco.get_mju_user_warning() is capi._on_warning  # counted, not removed
-    assert mujoco.get_mju_user_warning() is before
+            assert mujoco.get_mju_user_warning() is capi._on_warning
+            with capi.warnings_captured():
+                pass
+            assert mujoco.get_mju_user_warning() is capi._on_warning  # counted, not removed
+        assert mujoco.get_mju_user_warning() is mine
+    finally:
+        mujoco.set_mju_user_warning(before)
