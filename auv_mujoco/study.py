@@ -129,7 +129,7 @@ class Study:
 
     @classmethod
     def load(cls, directory, specs: list[RunSpec], settings: dict | None = None) -> Study:
-        """Read each run's ``trajectory.csv``, ``metadata.json``, ``metrics.json`` and
+        """Read each run's trajectory, ``metadata.json``, ``metrics.json`` and
         ``steady_metrics.json`` (as written by :meth:`save_run`)."""
         d = Path(directory)
         return cls(specs=list(specs), results=[Result.load(d / s.label) for s in specs],
@@ -138,10 +138,11 @@ class Study:
                    steady=[_read_json(d / s.label / STEADY_FILE) for s in specs])
 
 
-def save_run(directory, spec: RunSpec, result: Result) -> Path:
-    """Write one run under ``directory/spec.label``: the Result files plus
-    ``steady_metrics.json`` and ``spec.json``; each file whole or not at all."""
-    d = result.save(Path(directory) / spec.label)
+def save_run(directory, spec: RunSpec, result: Result, format: str = "parquet") -> Path:
+    """Write one run under ``directory/spec.label``: the Result files (the trajectory in
+    ``format``, see :data:`auv_mujoco.result.FORMATS`) plus ``steady_metrics.json`` and
+    ``spec.json``; each file whole or not at all."""
+    d = result.save(Path(directory) / spec.label, format=format)
     write_json(d / STEADY_FILE, steady_metrics(result))
     write_json(d / "spec.json", spec.as_dict())
     return d

@@ -2,7 +2,7 @@
 
 import pytest
 
-from auv_mujoco import ConfigError, simulate
+from auv_mujoco import ConfigError, Result, simulate
 from auv_mujoco.config import config_from_dict, load_config
 
 
@@ -85,8 +85,7 @@ def test_cli_reads_the_config(tmp_path, capsys):
                    "--noise-run", "0", "--no-sat", "--fluid", "none", "--no-video",
                    "--no-figures", "--quiet", "--out", str(out)])
     assert status == 0
-    rows = (out / "analytic-pd" / "trajectory.csv").read_text().strip().splitlines()
-    assert len(rows) == 1 + 201
+    assert Result.load(out / "analytic-pd").t.shape == (201,)
     bad = _write(tmp_path, "[scenario]\nduraton = 0.2\n")
     assert main(["--config", str(bad), "--no-video", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()

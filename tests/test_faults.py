@@ -10,10 +10,9 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from auv_mujoco import simulate
+from auv_mujoco import Result, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = ["--controller", "hybrid", "--engine", "analytic", "--noise-run", "0", "--no-sat",
@@ -41,8 +40,8 @@ def _assert_complete(directory: Path, rows: int) -> None:
     for p in directory.rglob("*"):
         if p.suffix == ".json":
             json.loads(p.read_text())
-        elif p.name == "trajectory.csv":
-            assert np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2).shape == (rows, 13)
+        elif p.name == "trajectory.parquet":
+            assert Result.load(p.parent).table().shape == (rows, 13)
 
 
 @contextlib.contextmanager
@@ -68,7 +67,7 @@ def test_no_gl_backend(tmp_path):
     assert proc.returncode == 2
     line = _one_error_line(proc)
     assert "egl" in line.lower() and "osmesa" in line.lower() and "--no-video" in line
-    assert not list((tmp_path / "out").rglob("trajectory.csv"))  # failed before any run
+    assert not list((tmp_path / "out").rglob("trajectory.parquet"))  # failed before any run
 
 
 def test_no_ffmpeg_binary(tmp_path):
@@ -77,7 +76,7 @@ def test_no_ffmpeg_binary(tmp_path):
     assert proc.returncode == 2
     line = _one_error_line(proc)
     assert line.startswith("error: no usable ffmpeg binary at") and "--no-video" in line
-    assert not list((tmp_path / "out").rglob("trajectory.csv"))
+    assert not list((tmp_path / "out").rglob("trajectory.parquet"))
 
 
 def test_read_only_output_directory(tmp_path):
@@ -98,12 +97,12 @@ def test_read_only_output_directory(tmp_path):
 def test_full_output_directory(tmp_path):
     with _tmpfs(tmp_path / "small", "size=256k") as target:
         out = target / "out"
-        proc = _cli([*QUICK, "--no-video", "--duration", "2", "--out", str(out)])
+        proc = _cli([*QUICK, "--no-video", "--duration", "20", "--out", str(out)])
         assert proc.returncode == 1
         line = _one_error_line(proc)
         assert line.startswith("error:") and "No space left on device" in line
         assert not _leftovers(target)
-        _assert_complete(out, 2001)
+        _assert_complete(out, 20001)
 
 
 def test_mujoco_warning_during_a_run(tmp_path):
@@ -146,16 +145,19 @@ def test_sigint_during_a_render(tmp_path):
     assert not _leftovers(out)
     assert not list(out.rglob("*.mp4"))  # the video was not finished: nothing half-written
     _assert_complete(out, 60_001)  # the finished simulations are kept, whole
-    assert len(list(out.rglob("trajectory.csv"))) == 2
+    assert len(list(out.rglob("trajectory.parquet"))) == 2
 
 
 @pytest.mark.parametrize("engine", ["analytic", "mujoco"])
 def test_byte_identical_trajectories_and_metadata(engine, tmp_path):
     kwargs = dict(duration=1.0, seed=5, noise_std=2.0)
     for name in ("a", "b"):
-        simulate("hybrid", engine, **kwargs).save(tmp_path / name)
-    first, second = ((tmp_path / n / "trajectory.csv").read_bytes() for n in ("a", "b"))
-    assert first == second
+        result = simulate("hybrid", engine, **kwargs)
+        result.save(tmp_path / name)
+        result.save(tmp_path / name / "csv", format="csv")
+    for file in ("trajectory.parquet", "csv/trajectory.csv"):
+        first, second = ((tmp_path / n / file).read_bytes() for n in ("a", "b"))
+        assert first == second, file
     meta = json.loads((tmp_path / "a" / "metadata.json").read_text())
     assert meta["seed"] == 5 and len(meta["config_hash"]) == 16
     assert {"auv_mujoco", "mujoco", "numpy", "python"} <= set(meta["versions"])

@@ -189,7 +189,7 @@ def test_save_run_writes_steady_metrics_beside_metrics(tmp_path):
     spec, result = RunSpec("hybrid"), synthetic()
     d = save_run(tmp_path, spec, result)
     assert sorted(p.name for p in d.iterdir()) == ["metadata.json", "metrics.json", "spec.json",
-                                                   "steady_metrics.json", "trajectory.csv"]
+                                                   "steady_metrics.json", "trajectory.parquet"]
     assert json.loads((d / "spec.json").read_text())["label"] == "analytic-hybrid"
     steady = json.loads((d / "steady_metrics.json").read_text())
     assert steady["t_from"] == 5.0 and steady["hf_rms_tau"] == 0.0

@@ -27,10 +27,18 @@ def test_time_major_shapes(short_run):
     np.testing.assert_allclose(r.eta_d[:, 0], 8 * np.sin(0.01 * r.t))
 
 
-def test_save_load_round_trip(short_run, tmp_path):
-    short_run.save(tmp_path)
-    header = (tmp_path / "trajectory.csv").read_text().splitlines()[0]
-    assert header == ",".join(CSV_COLUMNS)
+@pytest.mark.parametrize("fmt", ["parquet", "csv"])
+def test_save_load_round_trip(short_run, tmp_path, fmt):
+    short_run.save(tmp_path, format=fmt)
+    if fmt == "csv":
+        header = (tmp_path / "trajectory.csv").read_text().splitlines()[0]
+        assert header == ",".join(CSV_COLUMNS)
+    else:  # one call of pyarrow reads it, columns named
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(tmp_path / "trajectory.parquet")
+        assert tuple(table.column_names) == CSV_COLUMNS and table.num_rows == short_run.t.size
+        np.testing.assert_array_equal(table.column("tau_X").to_numpy(), short_run.tau[:, 0])
     loaded = Result.load(tmp_path)
     for name in ("t", "eta", "nu", "eta_d", "tau"):
         np.testing.assert_array_equal(getattr(loaded, name), getattr(short_run, name))
@@ -41,8 +49,21 @@ def test_save_load_round_trip(short_run, tmp_path):
     assert not list(tmp_path.glob("*.tmp"))
 
 
+def test_parquet_is_the_compact_default_and_none_keeps_only_metrics(short_run, tmp_path):
+    short_run.save(tmp_path / "p")
+    short_run.save(tmp_path / "c", format="csv")
+    short_run.save(tmp_path / "n", format="none")
+    parquet = (tmp_path / "p" / "trajectory.parquet").stat().st_size
+    csv = (tmp_path / "c" / "trajectory.csv").stat().st_size
+    assert parquet < 0.4 * csv
+    assert sorted(p.name for p in (tmp_path / "n").iterdir()) == ["metadata.json",
+                                                                  "metrics.json"]
+    with pytest.raises(ConfigError, match="format='zip' is invalid"):
+        short_run.save(tmp_path / "z", format="zip")
+
+
 def test_load_rejects_missing_or_foreign_files(tmp_path):
-    with pytest.raises(ConfigError, match="trajectory.csv"):
+    with pytest.raises(ConfigError, match="trajectory.parquet or trajectory.csv"):
         Result.load(tmp_path)
     (tmp_path / "trajectory.csv").write_text("a,b\n1,2\n")
     with pytest.raises(ConfigError, match="header"):

@@ -8,7 +8,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from auv_mujoco import RenderError, Result
@@ -57,7 +56,7 @@ def test_main_returns_0_and_writes_only_under_out(job):
     files = _files(out)
     for name in ("report.html", "report.md", "claims.json", "study.json",
                  "figures/fig3_xy_tracking.png", "figures/fig5_errors.svg",
-                 "mujoco-hybrid/trajectory.csv", "analytic-fsmc-sigma10/metrics.json",
+                 "mujoco-hybrid/trajectory.parquet", "analytic-fsmc-sigma10/metrics.json",
                  "mujoco-fluid-hybrid/steady_metrics.json", "analytic-hybrid-sat/spec.json"):
         assert name in files
     if _has_gl():
@@ -150,7 +149,7 @@ def test_interrupted_run_leaves_no_half_written_file(tmp_path):
         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         start_new_session=True, preexec_fn=_default_sigint)
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not list(out.glob("*/trajectory.csv")):
+    while time.monotonic() < deadline and not list(out.glob("*/trajectory.parquet")):
         time.sleep(0.05)
     time.sleep(0.5)
     os.killpg(proc.pid, signal.SIGINT)
@@ -161,8 +160,7 @@ def test_interrupted_run_leaves_no_half_written_file(tmp_path):
     for p in files:
         if p.suffix == ".json":
             json.loads(p.read_text())
-        elif p.name == "trajectory.csv":
-            rows = np.loadtxt(p, delimiter=",", skiprows=1)
-            assert rows.shape == (100_001, 13)
+        elif p.name == "trajectory.parquet":
+            assert Result.load(p.parent).table().shape == (100_001, 13)
     assert err.strip().splitlines()[-1].startswith("interrupted")
     assert "Traceback" not in err

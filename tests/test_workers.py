@@ -84,7 +84,7 @@ def test_a_diverging_run_is_one_line_with_any_worker_count(tmp_path):
         assert "Traceback" not in proc.stderr
         lines[workers] = proc.stderr.strip().splitlines()
         assert len(lines[workers]) == 1, proc.stderr
-        assert (out / "analytic-pd" / "trajectory.csv").is_file()  # the others finished
+        assert (out / "analytic-pd" / "trajectory.parquet").is_file()  # the others finished
         assert not _leftovers(out)
     assert lines["1"] == lines["2"]
     assert lines["1"][0] == ("error: run analytic-fsmc: simulation diverged at t=0.003 s "
@@ -183,7 +183,7 @@ def test_workers_end_soon_after_their_parent_is_killed(tmp_path):
     proc.communicate(timeout=30)
     assert _wait_for(lambda: not any(_alive(p) for p in workers), 5), "orphaned workers"
     assert not _leftovers(out)
-    assert not list(out.rglob("trajectory.csv"))  # 3000 s runs: none could finish
+    assert not list(out.rglob("trajectory.parquet"))  # 3000 s runs: none could finish
 
 
 def test_killed_during_a_render_leaves_no_partial_video(tmp_path):

@@ -21,6 +21,7 @@ from auv_mujoco.render.settings import (
     MAX_RENDER_WORKERS,
     RenderSettings,
 )
+from auv_mujoco.result import FORMATS
 
 __all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "check_conflicts",
            "render_settings"]
@@ -139,6 +140,10 @@ def _output_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--video-each", action="store_true",
                    help="also render one video per run of the paper scenario")
     g.add_argument("--no-figures", action="store_true", help="draw no figures")
+    g.add_argument("--format", choices=FORMATS, default="parquet",
+                   help="each run's trajectory: parquet (trajectory.parquet, compact and "
+                        "lossless), csv (trajectory.csv) or none (metrics only; the study's "
+                        "figures and report are still made) (default parquet)")
     g.add_argument("--quiet", action="store_true", help="no progress bars")
 
 

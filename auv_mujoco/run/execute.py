@@ -55,16 +55,17 @@ def check_writable(option: str, directory: Path) -> Path:
     return directory
 
 
-def run_one(spec: RunSpec, sim_kwargs: dict, out: Path) -> Result:
-    """Simulate one run and save it under ``out / spec.label``."""
+def run_one(spec: RunSpec, sim_kwargs: dict, out: Path, format: str = "parquet") -> Result:
+    """Simulate one run and save it under ``out / spec.label`` (trajectory in ``format``)."""
     kwargs = {**sim_kwargs, "noise_std": spec.noise_std, **dict(spec.options)}
     result = simulate(spec.controller, spec.engine, **kwargs)
-    save_run(out, spec, result)
+    save_run(out, spec, result, format)
     return result
 
 
 def run_specs(specs: Sequence[RunSpec], sim_kwargs: dict, out: Path, *, workers: int = 1,
-              progress: Callable[[RunSpec], None] | None = None) -> list[Result]:
+              progress: Callable[[RunSpec], None] | None = None,
+              format: str = "parquet") -> list[Result]:
     """Every run of ``specs`` (longest first over ``workers`` processes), in plan order;
     :class:`RunsFailed` after all of them if any failed."""
     order = sorted(range(len(specs)), key=lambda i: -estimated_cost(specs[i]))
@@ -83,11 +84,12 @@ def run_specs(specs: Sequence[RunSpec], sim_kwargs: dict, out: Path, *, workers:
 
     if workers <= 1 or len(specs) <= 1:
         for i in order:
-            land(i, lambda i=i: run_one(specs[i], sim_kwargs, out))
+            land(i, lambda i=i: run_one(specs[i], sim_kwargs, out, format))
     else:
         pool = process_pool(min(workers, len(specs)))
         try:
-            futures = {pool.submit(run_one, specs[i], sim_kwargs, out): i for i in order}
+            futures = {pool.submit(run_one, specs[i], sim_kwargs, out, format): i
+                       for i in order}
             for f in as_completed(futures):
                 land(futures[f], f.result)
         except BaseException:

@@ -51,6 +51,7 @@ class Job:
     figures: bool
     video_each: bool
     quiet: bool
+    format: str = "parquet"
     lock: DirectoryLock | None = None
     timings: dict = dataclasses.field(default_factory=dict)
 
@@ -114,7 +115,8 @@ def prepare(args: argparse.Namespace) -> Job:
     lock = claim_directory(out, "--out", overwrite=args.overwrite)
     return Job(specs=specs, sim_kwargs=sim_kwargs, out=out, videos=videos, render=render,
                workers=workers, figures=not args.no_figures,
-               video_each=args.video_each, quiet=args.quiet, lock=lock)
+               video_each=args.video_each, quiet=args.quiet, lock=lock,
+               format=args.format)
 
 
 def _bar(job: Job, total: int, desc: str, unit: str) -> tqdm:
@@ -136,7 +138,7 @@ def _simulate(job: Job) -> Study:
     with _bar(job, len(job.specs), "simulate", "run") as bar:
         results = run_specs(job.specs, job.sim_kwargs, job.out, workers=job.workers,
                             progress=lambda spec: (bar.set_postfix_str(spec.label),
-                                                   bar.update(1)))
+                                                   bar.update(1)), format=job.format)
     done()
     return Study(job.specs, results)
 
