@@ -211,3 +211,13 @@ def test_an_invalid_mujoco_gl_only_matters_for_videos(tmp_path):
         "error: MUJOCO_GL='bogus' is invalid: expected egl or osmesa (off-screen), glfw or "
         "glx (with a display), or unset, to render a video (or run with --no-video)"]
     assert not (tmp_path / "video").exists()
+
+
+@pytest.mark.parametrize("option", ["--controller", "--engine", "--camera", "--duration"])
+def test_a_huge_value_is_echoed_shortened(option, capsys):
+    from auv_mujoco.run import main
+
+    assert main([option, "x" * 100_000]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and len(err) < 300
+    assert f"argument {option}: " in err and "'" + "x" * 60 + "...'" in err

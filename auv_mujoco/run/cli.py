@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import re
 from pathlib import Path
 
 from auv_mujoco.controllers import CONTROLLERS
@@ -52,10 +53,15 @@ OPTION_OF_FIELD = {
 }
 
 
+_LONG_QUOTED = re.compile(r"'([^'\n]{60})[^'\n]{20,}'")
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (no usage block)."""
+    """argparse, but a usage error is one line (no usage block) and a long value is
+    echoed shortened."""
 
     def error(self, message: str):
+        message = _LONG_QUOTED.sub(lambda m: f"'{m.group(1)}...'", " ".join(message.split()))
         self.exit(2, f"error: {message}\n")
 
 
