@@ -35,7 +35,7 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
 from auv_mujoco.tune.spec import TuneSpec
-from auv_mujoco.tune.storage import ClaimLock, counted, finished, open_storage
+from auv_mujoco.tune.storage import ClaimLock, finished, may_ask, open_storage
 from auv_mujoco.tune.trial import Objective, TrialFailed
 
 __all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]
@@ -114,14 +114,14 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
             if on_trial is not None:
                 on_trial(study)
             lock.acquire()
-            if counted(study.get_trials(deepcopy=False)) >= spec.trials:
+            if not may_ask(study.get_trials(deepcopy=False), spec.trials):
                 study.stop()
                 lock.release()
 
         try:
             while True:
                 lock.acquire()
-                if counted(study.get_trials(deepcopy=False)) >= spec.trials:
+                if not may_ask(study.get_trials(deepcopy=False), spec.trials):
                     break
                 try:
                     study.optimize(objective, catch=(TrialFailed,), callbacks=[gate])
@@ -179,14 +179,18 @@ def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyR
 
     start = time.perf_counter()
     report = StudyRun(spec.workers)
+    spec.out.mkdir(parents=True, exist_ok=True)  # the default storage and claim lock
     with quiet_optuna():
-        study = load_or_create(spec, open_storage(spec.storage_url))
+        storage = open_storage(spec.storage_url)
+        study = load_or_create(spec, storage)
+        primed: set[int] = set()
         with _progress(spec, study, progress) as bar:
             while True:
                 trials = study.get_trials(deepcopy=False)
                 if finished(trials) >= spec.trials:
                     break
-                if counted(trials) >= spec.trials:  # running elsewhere, or stale
+                if not may_ask(trials, spec.trials):  # running elsewhere, or stale
+                    _prime(storage, trials, primed)
                     time.sleep(POLL_S)
                     optuna.storages.fail_stale_trials(study)
                     _update(bar, study)
@@ -196,6 +200,17 @@ def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyR
                 _update(bar, study)
     report.wall_s = time.perf_counter() - start
     return study, report
+
+
+def _prime(storage, trials, primed: set[int]) -> None:
+    """Record one heartbeat for each running trial not seen before: a process killed
+    between creating its trial and its first heartbeat left a trial Optuna cannot
+    judge stale; with this heartbeat it goes stale after ``GRACE_S`` (a live trial's
+    own heartbeats keep it fresh)."""
+    for trial in trials:
+        if trial.state.name == "RUNNING" and trial._trial_id not in primed:
+            primed.add(trial._trial_id)
+            storage.record_heartbeat(trial._trial_id)
 
 
 def _round(spec: TuneSpec, study, existing: int, bar, report: StudyRun) -> None:

@@ -28,7 +28,7 @@ from pathlib import Path
 from auv_mujoco.errors import ConfigError
 
 __all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "counted", "finished",
-           "open_storage", "sqlite_path"]
+           "may_ask", "open_storage", "sqlite_path"]
 
 HEARTBEAT_S = 1
 GRACE_S = 4
@@ -99,6 +99,12 @@ def counted(trials) -> int:
                 state == "FAIL" and FAILURE_ATTR in t.user_attrs):
             n += 1
     return n
+
+
+def may_ask(trials, total: int) -> bool:
+    """Whether a worker may ask for a trial: the count is below ``total``, or a queued
+    (re-queued) trial waits, which Optuna's ask hands out first without adding one."""
+    return counted(trials) < total or any(_state_names(t) == "WAITING" for t in trials)
 
 
 def finished(trials) -> int:
