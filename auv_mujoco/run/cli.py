@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import re
 from pathlib import Path
 
+from auv_mujoco.clitools import CommandParser
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError
@@ -51,18 +51,6 @@ OPTION_OF_FIELD = {
     "RenderSettings.speed": "--speed", "RenderSettings.camera": "--camera",
     "RenderSettings.workers": "--render-workers",
 }
-
-
-_LONG_QUOTED = re.compile(r"'([^'\n]{60})[^'\n]{20,}'")
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (no usage block) and a long value is
-    echoed shortened."""
-
-    def error(self, message: str):
-        message = _LONG_QUOTED.sub(lambda m: f"'{m.group(1)}...'", " ".join(message.split()))
-        self.exit(2, f"error: {message}\n")
 
 
 def _number(kind: str, minimum: float | None = None, strict: bool = True,
@@ -177,8 +165,7 @@ def _video_options(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m auv_mujoco.run", description=DESCRIPTION, epilog=EPILOG,
-                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = CommandParser("python -m auv_mujoco.run", DESCRIPTION, EPILOG)
     _study_options(p)
     _output_options(p)
     _video_options(p)

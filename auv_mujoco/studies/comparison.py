@@ -62,21 +62,35 @@ def tracking_errors(result) -> dict[str, float]:
 def main(argv=None) -> None:
     """Print max |delta eta| between the engines (table1, RK4): the open loop and the
     closed loops of the cross-validation. ``python -m auv_mujoco.studies.comparison --help``."""
-    import argparse
+    from tqdm import tqdm
 
-    p = argparse.ArgumentParser(description="MuJoCo table1 vs analytic engine")
-    p.add_argument("--open-loop", type=float, default=60.0, help="open-loop run [s]")
-    p.add_argument("--duration", type=float, default=100.0, help="closed-loop run [s]")
-    p.add_argument("--controllers", default="hybrid,fsmc", help="comma list")
-    p.add_argument("--seed", type=int, default=0)
+    from auv_mujoco.clitools import CommandParser
+
+    p = CommandParser("python -m auv_mujoco.studies.comparison",
+                      "MuJoCo (table1 hydrodynamics) against the analytic engine: the largest "
+                      "|delta eta| of an open loop and of closed loops. The table goes to "
+                      "stdout, a progress bar to stderr.")
+    p.add_argument("--open-loop", type=float, default=60.0,
+                   help="open-loop run [s] (default 60)")
+    p.add_argument("--duration", type=float, default=100.0,
+                   help="closed-loop run [s] (default 100)")
+    p.add_argument("--controllers", default="hybrid,fsmc",
+                   help="comma list (default hybrid,fsmc)")
+    p.add_argument("--seed", type=int, default=0, help="disturbance seed (default 0)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
     runs = [("open loop", OpenLoopProfile(), args.open_loop)]
     runs += [(c, c, args.duration) for c in args.controllers.split(",")]
+    rows = []
+    with tqdm(runs, desc="comparison", unit="run", disable=args.quiet, leave=False) as bar:
+        for label, controller, duration in bar:
+            bar.set_postfix_str(label)
+            dev, _, _ = compare(controller, duration=duration, seed=args.seed)
+            rows.append(f"| {label} | {duration:g} | "
+                        + " | ".join(f"{d:.2e}" for d in dev) + " |")
     print("| run | duration [s] | max abs delta x [m] | max abs delta y [m] | "
           "max abs delta psi [rad] |\n|---|---|---|---|---|")
-    for label, controller, duration in runs:
-        dev, _, _ = compare(controller, duration=duration, seed=args.seed)
-        print(f"| {label} | {duration:g} | " + " | ".join(f"{d:.2e}" for d in dev) + " |")
+    print("\n".join(rows))
 
 
 if __name__ == "__main__":

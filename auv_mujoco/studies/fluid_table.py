@@ -12,10 +12,10 @@ errors, and the calibration's residual.
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
+from tqdm import tqdm
 
+from auv_mujoco.clitools import CommandParser
 from auv_mujoco.engines.mujoco_engine import MujocoEngine
 from auv_mujoco.io import write_text
 from auv_mujoco.mujoco.hydrodynamics import FluidHull
@@ -92,16 +92,27 @@ def _closed_loop_rows(controllers, duration, engines) -> list[str]:
     return rows
 
 
-def measure(controllers=("hybrid", "fsmc"), duration: float = 100.0) -> str:
-    """Run every measurement; return the Markdown table and calibration summary."""
+PHASES = ("calibration", "apparent inertia", "drag", "open loop", "closed loops")
+
+
+def measure(controllers=("hybrid", "fsmc"), duration: float = 100.0, progress=None) -> str:
+    """Run every measurement; return the Markdown table and calibration summary.
+    ``progress(phase)`` is called as each of :data:`PHASES` starts."""
+    step = progress or (lambda phase: None)
     params = AUVParams()
+    step(PHASES[0])
     cal = calibrate(params)
     engines = _engines(cal.hull)
     head = ["| quantity | Table 1 (analytic) | MuJoCo table1 | MuJoCo fluid | "
             "fluid, calibrated |", "|---|---|---|---|---|"]
+    step(PHASES[1])
     inertia_rows, inertia = _inertia_rows(params, engines)
-    body = (inertia_rows + _drag_rows(params, engines, inertia)
-            + _open_loop_rows(engines) + _closed_loop_rows(controllers, duration, engines))
+    step(PHASES[2])
+    body = inertia_rows + _drag_rows(params, engines, inertia)
+    step(PHASES[3])
+    body += _open_loop_rows(engines)
+    step(PHASES[4])
+    body += _closed_loop_rows(controllers, duration, engines)
     floor = rms(hull_residual(cal.hull, params))
     a, b, c = cal.hull.semi_axes
     blunt, slender, angular = cal.hull.fluidcoef[:3]
@@ -129,12 +140,26 @@ def _quadratic_floor(params: AUVParams) -> float:
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description="MuJoCo fluid model vs Table 1")
-    p.add_argument("--duration", type=float, default=100.0, help="closed-loop run [s]")
-    p.add_argument("--controllers", default="hybrid,fsmc", help="comma list")
+    p = CommandParser("python -m auv_mujoco.studies.fluid_table",
+                      "MuJoCo's fluid model (default and calibrated hull) against Table 1: "
+                      "inertia, drag, open and closed loops. The table goes to stdout, a "
+                      "progress bar to stderr.")
+    p.add_argument("--duration", type=float, default=100.0,
+                   help="closed-loop run [s] (default 100)")
+    p.add_argument("--controllers", default="hybrid,fsmc",
+                   help="comma list (default hybrid,fsmc)")
     p.add_argument("--out", default=None, help="also write the table to this file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
-    text = measure(tuple(args.controllers.split(",")), args.duration)
+    with tqdm(total=len(PHASES), desc="fluid table", unit="phase", disable=args.quiet,
+              leave=False) as bar:
+        def progress(phase):
+            if bar.n or phase != PHASES[0]:
+                bar.update(1)
+            bar.set_postfix_str(phase)
+
+        text = measure(tuple(args.controllers.split(",")), args.duration, progress)
+        bar.update(1)
     print(text, end="")
     if args.out:
         write_text(args.out, text)

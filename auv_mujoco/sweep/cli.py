@@ -25,6 +25,7 @@ import os
 import sys
 from pathlib import Path
 
+from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.outputs import claim_directory
 from auv_mujoco.processes import InterruptWatch
@@ -60,16 +61,8 @@ lost cluster, an output that could not be written); 2 bad input (nothing was run
 130 interrupted (finished runs are kept: rerun the same command to resume)."""
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (no usage block)."""
-
-    def error(self, message: str):
-        self.exit(2, f"error: {message}\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m auv_mujoco.sweep", description=__doc__, epilog=EPILOG,
-                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = CommandParser("python -m auv_mujoco.sweep", __doc__, EPILOG)
     add = p.add_argument
     add("--config", metavar="FILE.toml", type=path_text, help="sweep file: [sweep], "
         "[vehicle], [controller], [scenario] tables (see auv_mujoco.sweep.spec_file)")

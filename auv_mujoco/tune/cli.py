@@ -27,6 +27,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.sweep.parse import (
@@ -61,14 +62,8 @@ a worker died, an output could not be written); 2 bad input (nothing was run);
 130/143 interrupted (finished trials are kept: rerun the same command to continue)."""
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):
-        self.exit(2, f"error: {message}\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m auv_mujoco.tune", description=__doc__, epilog=EPILOG,
-                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = CommandParser("python -m auv_mujoco.tune", __doc__, EPILOG)
     add = p.add_argument
     add("--config", metavar="FILE.toml", type=path_text, help="a [tune] table (see below)")
     add("--family", help=f"controller family: {', '.join(FAMILIES)} (default {D.family})")
