@@ -16,16 +16,34 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import tempfile
 import time
 from pathlib import Path
 
 from auv_mujoco.errors import ConfigError
 
-__all__ = ["LOCK_NAME", "DirectoryLock", "claim_directory", "new_default_directory"]
+__all__ = ["LOCK_NAME", "DirectoryLock", "check_writable", "claim_directory",
+           "new_default_directory"]
 
 LOCK_NAME = ".auv_mujoco.lock"
 _RESULT_FILES = ("study.json", "report.html", "report.md", "claims.json")
 _RESULT_DIRS = ("figures", "videos")
+
+
+def check_writable(option: str, directory: Path) -> Path:
+    """Create ``directory`` and prove it takes a file; else a ConfigError naming
+    ``option``. Run it before the first simulation."""
+    directory = Path(directory)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=directory)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ConfigError(option, str(directory),
+                          f"a directory this user can write ({reason})") from None
+    return directory
 
 
 def new_default_directory(root: Path = Path("runs"), stamp: str | None = None) -> Path:

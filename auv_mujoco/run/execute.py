@@ -10,20 +10,18 @@ Ctrl-C or SIGTERM the workers are ended at once and remove their partial files.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from concurrent.futures import BrokenExecutor, as_completed
 from pathlib import Path
 
-from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.errors import AUVError
 from auv_mujoco.processes import process_pool
 from auv_mujoco.result import Result
 from auv_mujoco.run.plan import estimated_cost
 from auv_mujoco.simulate import simulate
 from auv_mujoco.study import RunSpec, save_run
 
-__all__ = ["RunsFailed", "check_writable", "run_one", "run_specs"]
+__all__ = ["RunsFailed", "run_one", "run_specs"]
 
 
 class RunsFailed(AUVError):
@@ -37,22 +35,6 @@ class RunsFailed(AUVError):
         more = (f" ({len(failures) - 1} more of {total} runs failed)" if len(failures) > 1
                 else "")
         super().__init__(f"run {label}: " + " ".join(str(self.first).split()) + more)
-
-
-def check_writable(option: str, directory: Path) -> Path:
-    """Create ``directory`` and prove it takes a file; else a ConfigError naming
-    ``option``. Runs before any simulation."""
-    directory = Path(directory)
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=directory)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        reason = exc.strerror or type(exc).__name__
-        raise ConfigError(option, str(directory),
-                          f"a directory this user can write ({reason})") from None
-    return directory
 
 
 def run_one(spec: RunSpec, sim_kwargs: dict, out: Path, format: str = "parquet") -> Result:

@@ -19,7 +19,12 @@ from tqdm import tqdm
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.figures import FIGURES, make_figures
 from auv_mujoco.io import write_json
-from auv_mujoco.outputs import DirectoryLock, claim_directory, new_default_directory
+from auv_mujoco.outputs import (
+    DirectoryLock,
+    check_writable,
+    claim_directory,
+    new_default_directory,
+)
 from auv_mujoco.render import (
     RenderSettings,
     VideoRenderer,
@@ -29,7 +34,7 @@ from auv_mujoco.render import (
 )
 from auv_mujoco.report import AuditThresholds, audit, write_report
 from auv_mujoco.run.cli import OPTION_OF_FIELD, render_settings
-from auv_mujoco.run.execute import check_writable, run_specs
+from auv_mujoco.run.execute import run_specs
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
 from auv_mujoco.scenario import Scenario

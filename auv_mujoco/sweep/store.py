@@ -13,12 +13,10 @@ JSON nested thousands deep) is treated as missing and recomputed, never an error
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
-from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import write_text
+from auv_mujoco.outputs import check_writable
 from auv_mujoco.sweep.config import SCHEMA, RunConfig
 from auv_mujoco.validation import MAX_NESTING, nesting_depth
 from auv_mujoco.versions import config_hash, package_version
@@ -51,15 +49,7 @@ class RunStore:
         """Create the sweep directory and prove it and ``runs/`` take a file; else a
         ConfigError naming ``option`` (run it before the first run)."""
         for directory in (self.root, self.runs):
-            try:
-                directory.mkdir(parents=True, exist_ok=True)
-                fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=directory)
-                os.close(fd)
-                os.unlink(probe)
-            except OSError as exc:
-                reason = exc.strerror or type(exc).__name__
-                raise ConfigError(option, str(directory),
-                                  f"a directory this user can write ({reason})") from None
+            check_writable(option, directory)
 
     def path(self, key: str) -> Path:
         return self.runs / f"{key}.json"
