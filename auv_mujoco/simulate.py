@@ -17,9 +17,10 @@ from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import check_path, closest_name
-from auv_mujoco.versions import config_hash, versions
+from auv_mujoco.versions import versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
 
@@ -112,10 +113,20 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
         "plant_params": plant.as_dict(), "gains": dataclasses.asdict(gains),
         "engine_options": {k: repr(v) for k, v in sorted(e_opts.items())},
     }
-    metadata["config_hash"] = config_hash(metadata)
+    run = RunConfig.of(name, engine, scenario, params, gains, e_opts)
+    metadata["run"] = _json_run(run)
+    metadata["config_hash"] = run.run_key()
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=wall, n_steps=n_steps,
                     compiled=loop is run_compiled)
     return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata)
+
+
+def _json_run(run: RunConfig) -> dict:
+    """The run's configuration as JSON (an engine option that is an object: its repr)."""
+    out = run.to_dict()
+    out["engine_options"] = {k: v if isinstance(v, (str, int, float, bool, type(None)))
+                             else repr(v) for k, v in out["engine_options"].items()}
+    return out
 
 
 def _choose_loop(compiled, ctrl, plant_engine):

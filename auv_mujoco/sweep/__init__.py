@@ -10,7 +10,7 @@ existing Dask cluster, resumable run by run.
 Command line: ``python -m auv_mujoco.sweep --help``.
 """
 
-from auv_mujoco.sweep.config import RunConfig
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.sweep.draws import RandomDraws
 from auv_mujoco.sweep.executors import InlineExecutor, dask_executor, local_executor
 from auv_mujoco.sweep.grid import SweepSpec

@@ -29,8 +29,8 @@ from auv_mujoco.controllers import CONTROLLERS, ControllerGains
 from auv_mujoco.engines import ENGINES, make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
+from auv_mujoco.runconfig import RunConfig, freeze, pairs
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.sweep.config import RunConfig, freeze, pairs
 from auv_mujoco.sweep.draws import RandomDraws
 from auv_mujoco.validation import (
     check_choice,

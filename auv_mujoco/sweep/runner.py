@@ -24,7 +24,7 @@ import time
 from collections.abc import Callable, Iterable
 
 from auv_mujoco.io import write_json
-from auv_mujoco.sweep.config import RunConfig
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.sweep.executors import (
     LOST_AFTER_S,
     DaskExecutor,

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from auv_mujoco.io import write_text
 from auv_mujoco.outputs import check_writable
-from auv_mujoco.sweep.config import SCHEMA, RunConfig
+from auv_mujoco.runconfig import SCHEMA, RunConfig
 from auv_mujoco.validation import MAX_NESTING, nesting_depth
 from auv_mujoco.versions import config_hash, package_version
 

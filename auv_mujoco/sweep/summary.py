@@ -31,7 +31,7 @@ import numpy as np
 
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.io import atomic_path
-from auv_mujoco.sweep.config import RunConfig
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.sweep.figures import write_figures
 from auv_mujoco.sweep.worker import METRIC_NAMES
 

@@ -15,7 +15,7 @@ import math
 import time
 
 from auv_mujoco.errors import DivergenceError
-from auv_mujoco.sweep.config import SCHEMA, RunConfig
+from auv_mujoco.runconfig import SCHEMA, RunConfig
 from auv_mujoco.versions import versions
 
 __all__ = ["METRIC_NAMES", "OUTCOMES", "json_safe", "max_abs_error", "run_one"]

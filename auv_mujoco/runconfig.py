@@ -1,14 +1,19 @@
-"""One run of a sweep: its full configuration, canonical form and hash key.
+"""One closed-loop run: its full configuration, canonical form and hash.
 
-A :class:`RunConfig` holds everything :func:`auv_mujoco.simulate` needs, in a
+The one description of a run shared by :func:`auv_mujoco.simulate` (its metadata's
+``config_hash`` is :meth:`RunConfig.run_key`), the sweeps (their result files are keyed
+by :meth:`RunConfig.key`) and the tuner. A :class:`RunConfig` holds everything
+:func:`auv_mujoco.simulate` needs, in a
 normalised, hashable, JSON-able form: ``controller`` and ``engine`` names,
 ``duration`` and ``dt`` [s], disturbance ``seed`` and ``noise_std`` sigma [N, N, N m]
 (Eq. 33), the plant's relative parameter changes ``perturbation`` (Eq. 8; the
 controller keeps the nominal parameters), overrides of the nominal ``vehicle``
 (Table 1 fields), of the controller ``gains``, of further ``scenario`` fields and of
 ``engine_options``, and the start ``t_from`` [s] of the steady-state window in which
-the metrics are taken. Its :meth:`key` is a hash of all of it, so two runs share a
-result file exactly when they are the same run.
+the metrics are taken. Only values that differ from the defaults are stored (a
+default value and no value are the same run). :meth:`run_key` hashes the run itself;
+:meth:`key` adds ``t_from`` and the record schema, so two sweep runs share a result file
+exactly when they are the same run measured the same way.
 """
 
 from __future__ import annotations
@@ -75,8 +80,35 @@ class RunConfig:
 
     def key(self) -> str:
         """:func:`auv_mujoco.versions.config_hash` (SHA-256 prefix of the canonical JSON)
-        of the schema version and the configuration."""
+        of the schema version and the configuration (the sweep's record key)."""
         return config_hash({"schema": SCHEMA, "config": self.to_dict()})
+
+    def run_key(self) -> str:
+        """The hash of the run alone (everything but the metrics window ``t_from``):
+        the ``config_hash`` in every saved run's metadata."""
+        config = self.to_dict()
+        del config["t_from"]
+        return config_hash({"run": config})
+
+    @classmethod
+    def of(cls, controller: str, engine: str, scenario, params, gains,
+           engine_options: dict | None = None, t_from: float = 0.0) -> RunConfig:
+        """The canonical configuration of a run built from its objects (a
+        :class:`~auv_mujoco.scenario.Scenario`, :class:`~auv_mujoco.params.AUVParams`
+        and :class:`~auv_mujoco.controllers.ControllerGains`): only non-default values."""
+        from auv_mujoco.controllers import ControllerGains
+        from auv_mujoco.params import AUVParams
+        from auv_mujoco.scenario import Scenario
+
+        top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
+        return cls(controller=controller, engine=engine, duration=scenario.duration,
+                   dt=scenario.dt, seed=scenario.seed, noise_std=scenario.noise_std,
+                   perturbation=dict(scenario.plant_perturbation),
+                   vehicle=_overrides(params, AUVParams()),
+                   gains=_overrides(gains, ControllerGains()),
+                   scenario={k: v for k, v in _overrides(scenario, Scenario()).items()
+                             if k not in top},
+                   engine_options=dict(engine_options or {}), t_from=t_from)
 
     @property
     def perturbation_size(self) -> float:
@@ -95,6 +127,12 @@ class RunConfig:
         kwargs.update(dict(self.scenario))
         kwargs.update(dict(self.engine_options))
         return kwargs
+
+
+def _overrides(value, default) -> dict:
+    """The fields of a frozen dataclass ``value`` that differ from ``default``'s."""
+    return {f.name: getattr(value, f.name) for f in dataclasses.fields(value)
+            if getattr(value, f.name) != getattr(default, f.name)}
 
 
 def _listify(value):
