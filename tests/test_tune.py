@@ -1,5 +1,6 @@
-"""Tuning on Optuna: small studies end to end, exact totals and resume, failures, seeds,
-bad input. Studies here are tiny (1-2 s simulated per trial) to stay fast."""
+"""Tuning on Optuna: small studies end to end, exact totals and resume (SQLite and journal
+storage), failures, seeds, bad input. Studies here are tiny (1-2 s simulated per trial) to
+stay fast."""
 
 from __future__ import annotations
 
@@ -16,7 +17,13 @@ import pytest
 
 from auv_mujoco.tune import FAMILIES, PARAMETERS, TuneSpec, tune
 from auv_mujoco.tune.cli import main
-from auv_mujoco.tune.storage import finished
+from auv_mujoco.tune.storage import (
+    LocalJournal,
+    WorkerMark,
+    finished,
+    open_storage,
+    reap_orphans,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = {"duration": 1.0, "population": 4, "workers": 0}
@@ -68,14 +75,16 @@ def test_small_study_end_to_end(tmp_path):
 
 
 def test_same_sampler_seed_gives_the_same_trials(tmp_path):
-    def trials(name, seed):
-        spec = TuneSpec(trials=6, seed=seed, out=tmp_path / name, family="pd", **SMALL)
-        tune(spec, write=False)
-        return [(t.params, t.values) for t in _finished(_study(spec))]
+    def trials(name, seed, storage=None):
+        spec = TuneSpec(trials=6, seed=seed, out=tmp_path / name, family="pd",
+                        storage=storage, **SMALL)
+        study = tune(spec, write=False).study
+        return [(t.params, t.values) for t in _finished(study)]
 
     first = trials("a", 3)
     assert trials("b", 3) == first
     assert trials("c", 4) != first
+    assert trials("d", 3, f"journal:{tmp_path / 'd.journal'}") == first  # either storage
 
 
 def test_failing_trials_are_recorded_with_their_reason(tmp_path):
@@ -157,6 +166,7 @@ def test_resume_after_sigkill_is_exact(tmp_path, capsys):
     (["--fix", "bogus=1"], "fix bogus"),
     (["--storage", "sqlite:////nonexistent-dir/study.db"], "--storage"),
     (["--storage", "postgresql://tuner@127.0.0.1:1/none"], "--storage"),
+    (["--storage", "journal:/nonexistent-dir/study.journal"], "--storage"),
     (["--objectives", "tracking,speed"], "objectives"),
 ])
 def test_bad_input_is_one_line_naming_it(tmp_path, capsys, args, named):
@@ -178,3 +188,72 @@ def test_config_file_ranges_and_unknown_keys(tmp_path, capsys):
     bad.write_text("[tune]\ntrails = 10\n")
     assert main(["--config", str(bad), "--out", str(tmp_path / "o")]) == 2
     assert "[tune] trails" in capsys.readouterr().err
+
+
+def _journal_study(spec: TuneSpec):
+    return optuna.load_study(study_name=spec.study_name, storage=open_storage(spec.storage_url))
+
+
+def _journal_count(spec: TuneSpec) -> int:
+    try:
+        return len(_finished(_journal_study(spec)))
+    except (KeyError, OSError):  # the job is still creating the study
+        return 0
+
+
+def test_journal_storage_resumes_exactly_after_sigkill_with_workers(tmp_path):
+    out = tmp_path / "k"
+    url = f"journal:{out / 'study.journal'}"
+    total = 40
+    spec = TuneSpec(trials=total, out=out, family="pd", duration=1.0, population=4,
+                    storage=url)
+    cli = [*_cli(out, total), "--storage", url]
+    proc = subprocess.Popen(cli, cwd=ROOT, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, env=dict(os.environ))
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+        if (out / "study.journal").is_file() and _journal_count(spec) >= 5:
+            break
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = _finished(_journal_study(spec))
+    assert 5 <= len(before) < total
+    tune(spec, workers=2, write=False)  # the rerun: two processes share the journal
+    trials = _journal_study(spec).get_trials()
+    after = _finished(_journal_study(spec))
+    assert len(after) == total == len({t.number for t in after})
+    assert not [t for t in trials if t.state.name == "RUNNING"]
+    assert not list(out.glob("study.journal.worker-*"))  # the workers' marks are gone
+    kept = {t.number: (t.params, t.values) for t in after}
+    assert all(kept[t.number] == (t.params, t.values) for t in before)
+    for lost in (t for t in trials if t.state.name == "FAIL" and "failure" not in t.user_attrs):
+        copy = [t for t in after if t.system_attrs.get("failed_trial") == lost.number]
+        assert copy and copy[0].params == lost.params  # re-run with the same parameters
+
+
+def test_local_journal_drops_a_line_cut_short(tmp_path):
+    path = tmp_path / "s.journal"
+    path.write_bytes(b'{"op_code":0}\n{"op_co')
+    journal = LocalJournal(path)
+    assert path.read_bytes() == b'{"op_code":0}\n'
+    assert list(journal.read_logs(0)) == [{"op_code": 0}]
+    journal.append_logs([{"op_code": 4}])
+    assert list(journal.read_logs(1)) == [{"op_code": 4}]
+    assert list(LocalJournal(path).read_logs(0)) == [{"op_code": 0}, {"op_code": 4}]
+
+
+def test_journal_running_trial_of_a_dead_worker_is_requeued(tmp_path):
+    url = f"journal:{tmp_path / 's.journal'}"
+    study = optuna.create_study(storage=open_storage(url), study_name="s")
+    live, dead = study.ask(), study.ask()
+    for trial in (live, dead):
+        trial.suggest_float("K1", 10.0, 1e4, log=True)
+    mark = WorkerMark(tmp_path / "s.journal")
+    mark.add(live.number)  # a live worker's trial stays; nobody lists the other one
+    assert reap_orphans(study, url) == 1
+    states = {t.number: t.state.name for t in study.get_trials()}
+    assert states == {live.number: "RUNNING", dead.number: "FAIL", 2: "WAITING"}
+    assert study.trials[2].params == study.trials[dead.number].params
+    mark.close()  # the worker is gone: its trial is re-queued too
+    assert reap_orphans(study, url) == 1 and study.trials[3].params == live.params

@@ -3,9 +3,9 @@
 Each trial draws the gains of one controller family, simulates the scenario(s) and
 measures three objectives, all minimised: tracking (RMS |e| after the transient [m]),
 chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
-Optuna RDB storage (a SQLite file in --out by default): --trials is the study's total,
-so rerunning the same command continues a stopped or killed study to exactly that many
-finished trials, recomputing nothing. --workers processes share the storage; several
+Optuna storage (a SQLite file in --out by default; journal:PATH is a faster local journal
+file): --trials is the study's total, so rerunning the same command continues a stopped
+or killed study to exactly that many finished trials, recomputing nothing. --workers processes share the storage; several
 machines can run the same command against one server database (--storage
 postgresql://..., each machine with its own --seed). At the end OUT holds the Pareto
 set (pareto.csv, pareto.parquet), every trial (trials.csv, trials.parquet), figures/,
@@ -83,7 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     add("--seed", type=number("int", 0), help=f"sampler seed (default {D.seed})")
     add("--population", type=number("int", 2),
         help=f"NSGA-II population size (default {D.population})")
-    add("--storage", metavar="URL", help="Optuna RDB URL (default sqlite:///OUT/study.db)")
+    add("--storage", metavar="URL", help="Optuna RDB URL, or journal:PATH (a local journal "
+        "file, the fastest on one machine) (default sqlite:///OUT/study.db)")
     add("--study", metavar="NAME", help="study name in the storage (default: the family)")
     add("--out", type=path_text, help=f"output directory (default {D.out})")
     add("--engine", help=f"analytic or mujoco (default {D.engine})")

@@ -11,8 +11,9 @@ machine its own ``--seed`` and expect the count to be exact per machine, not acr
 them.
 
 A rerun continues the study: finished trials are kept, never recomputed; a trial left
-running by a killed process is failed once its heartbeat is ``GRACE_S`` old and
-re-queued with the same parameters. The driver waits for such trials (and for trials
+running by a killed process is failed once its heartbeat is ``GRACE_S`` old (on a
+journal file: as soon as its worker's mark is free) and re-queued with the same
+parameters. The driver waits for such trials (and for trials
 other machines are running) until the study has ``trials`` finished ones.
 
 Seeding: worker ``i`` samples with the seed ``SeedSequence([seed, n, i])`` where ``n``
@@ -35,7 +36,15 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
 from auv_mujoco.tune.spec import TuneSpec
-from auv_mujoco.tune.storage import ClaimLock, finished, may_ask, open_storage
+from auv_mujoco.tune.storage import (
+    ClaimLock,
+    WorkerMark,
+    finished,
+    journal_path,
+    may_ask,
+    open_storage,
+    reap_orphans,
+)
 from auv_mujoco.tune.trial import Objective, TrialFailed
 
 __all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]
@@ -106,22 +115,34 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
                                   storage=open_storage(spec.storage_url),
                                   sampler=make_sampler(spec, existing, index))
         lock = ClaimLock.for_storage(spec.storage_url, spec.out)
-        objective = Objective(spec, on_start=lock.release)
+        journal = journal_path(spec.storage_url)
+        mark = WorkerMark(journal) if journal is not None else None
+
+        def begin(trial):
+            if mark is not None:
+                mark.add(trial.number)  # before the lock goes: see reap_orphans
+            lock.release()
+
+        objective = Objective(spec, on_start=begin)
         ran = [0]
+
+        def allowed() -> bool:  # with the claim lock held
+            reap_orphans(study, spec.storage_url)
+            return may_ask(study.get_trials(deepcopy=False), spec.trials)
 
         def gate(study, trial):
             ran[0] += 1
             if on_trial is not None:
                 on_trial(study)
             lock.acquire()
-            if not may_ask(study.get_trials(deepcopy=False), spec.trials):
+            if not allowed():
                 study.stop()
                 lock.release()
 
         try:
             while True:
                 lock.acquire()
-                if not may_ask(study.get_trials(deepcopy=False), spec.trials):
+                if not allowed():
                     break
                 try:
                     study.optimize(objective, catch=(TrialFailed,), callbacks=[gate])
@@ -130,6 +151,8 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
                 break
         finally:
             lock.release()
+            if mark is not None:
+                mark.close()
     return {"trials": ran[0], "sim_s": objective.sim_s, "wall_s": time.perf_counter() - start}
 
 
@@ -190,7 +213,10 @@ def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyR
                 if finished(trials) >= spec.trials:
                     break
                 if not may_ask(trials, spec.trials):  # running elsewhere, or stale
-                    _prime(storage, trials, primed)
+                    if journal_path(spec.storage_url) is not None:
+                        _reap(spec, study)
+                    else:
+                        _prime(storage, trials, primed)
                     time.sleep(POLL_S)
                     optuna.storages.fail_stale_trials(study)
                     _update(bar, study)
@@ -200,6 +226,15 @@ def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyR
                 _update(bar, study)
     report.wall_s = time.perf_counter() - start
     return study, report
+
+
+def _reap(spec: TuneSpec, study) -> None:
+    lock = ClaimLock.for_storage(spec.storage_url, spec.out)
+    lock.acquire()
+    try:
+        reap_orphans(study, spec.storage_url)
+    finally:
+        lock.release()
 
 
 def _prime(storage, trials, primed: set[int]) -> None:

@@ -50,8 +50,8 @@ def failure_reason(exc: BaseException) -> str:
 
 class Objective:
     """``study.optimize``'s function for ``spec`` (see the module docstring).
-    ``on_start`` runs first in every trial (after Optuna created it): the worker
-    releases its claim lock there."""
+    ``on_start(trial)`` runs first in every trial (after Optuna created it): the worker
+    notes the trial as its own and releases its claim lock there."""
 
     def __init__(self, spec: TuneSpec, on_start=None):
         self.spec = spec
@@ -61,7 +61,7 @@ class Objective:
 
     def __call__(self, trial):
         if self.on_start is not None:
-            self.on_start()
+            self.on_start(trial)
         values = self.space.suggest(trial)
         try:
             objectives, sim_s = evaluate(self.spec, values)
