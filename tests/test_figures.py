@@ -6,6 +6,7 @@ import pytest
 from auv_mujoco import simulate
 from auv_mujoco.figures import FIGURES, envelope, make_figures
 from auv_mujoco.figures.style import save_figure
+from auv_mujoco.report.build import figure_caption
 from auv_mujoco.study import RunSpec, Study
 
 DURATION = 1.0  # [s] short runs: the figures' layout does not depend on the length
@@ -53,14 +54,15 @@ def _labels(fig):
 @pytest.mark.parametrize("name, expected", [
     ("fig3_xy_tracking", [("", "x [m]"), ("t [s]", "y [m]")]),
     ("fig4_psi", [("t [s]", "psi [rad]")]),
-    ("fig5_errors", [("", "e_x [m]"), ("", "|e_x| [m]"), ("t [s]", "e_y [m]"),
-                     ("t [s]", "|e_y| [m]")]),
+    ("fig5_errors", [("", "e_x [m]"), ("", "|e_x| [m] (floor 1e-12 m)"), ("t [s]", "e_y [m]"),
+                     ("t [s]", "|e_y| [m] (floor 1e-12 m)")]),
     ("fig6_velocities", [("", "u [m/s]"), ("", "v [m/s]"), ("t [s]", "r [rad/s]")]),
-    ("fig7_noise", [("", "x [m]"), ("", "y [m]"), ("t [s]", "|eta - eta(sigma=0)| [m]")]),
+    ("fig7_noise", [("", "x [m]"), ("", "y [m]"),
+                    ("t [s]", "|eta - eta(sigma=0)| [m]\n(floor 1e-12 m)")]),
     ("control_signals", [("", "tau_X [N]"), ("", "tau_X [N]"), ("t [s]", "tau_Y [N]"),
                          ("t [s] (window of 0.2 s)", "tau_Y [N]")]),
     ("baselines", [("HF RMS tau after the transient [N] (chattering)",
-                    "RMS |e| [m] (tracking)"), ("t [s]", "|e| [m]")]),
+                    "RMS |e| [m] (tracking)"), ("t [s]", "|e| [m] (floor 1e-12 m)")]),
 ])
 def test_axes_and_labels(study, name, expected):
     assert _labels(FIGURES[name](study)) == expected
@@ -84,6 +86,37 @@ def test_engines_overlay_has_one_column_per_controller_and_log_differences(study
     a, m = study.get("paper", "analytic", "hybrid"), study.get("paper", "mujoco", "hybrid")
     assert hybrid_diff.max() == pytest.approx(max(np.hypot(*(m.eta - a.eta)[:, :2].T).max(),
                                                   1e-12))
+
+
+def test_engines_overlay_tells_x_from_y_and_states_its_log_floor(study):
+    fig = FIGURES["engines_overlay"](study)
+    tops, bottoms = fig.axes[:3], fig.axes[3:]
+    for ax in tops:
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        legend = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert legend == list(lines)  # every line is in the legend
+        for engine in ("analytic", "mujoco"):
+            x, y = lines[f"x {engine}"], lines[f"y {engine}"]
+            assert x.get_color() != y.get_color()  # x and y differ in colour...
+            assert x.get_linestyle() == y.get_linestyle()  # ...an engine in line style
+        assert lines["x analytic"].get_linestyle() != lines["x mujoco"].get_linestyle()
+        assert lines["x analytic"].get_color() == lines["x mujoco"].get_color()
+    for ax in bottoms:
+        assert "floor 1e-12 m" in ax.get_ylabel()
+        assert min(ln.get_ydata().min() for ln in ax.get_lines()) >= 1e-12
+    assert "floored at 1e-12 m" in figure_caption("engines_overlay", study)
+
+
+def test_titles_and_captions_name_only_the_runs_there(study):
+    specs = [RunSpec("hybrid")]
+    hybrid_only = Study(specs, [simulate("hybrid", duration=DURATION)])
+    assert FIGURES["baselines"](hybrid_only).get_suptitle().startswith("hybrid (analytic")
+    for name in ("baselines", "fig3_xy_tracking", "control_signals"):
+        assert "FSMC" not in figure_caption(name, hybrid_only)
+    assert FIGURES["baselines"](study).get_suptitle().startswith(
+        "FSMC vs hybrid vs PD vs hybrid-sat")
+    assert figure_caption("baselines", study).startswith(
+        "FSMC, hybrid, PD and the boundary-layer hybrid:")
 
 
 def test_figures_missing_their_runs_are_skipped():

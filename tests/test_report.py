@@ -8,12 +8,13 @@ import re
 import numpy as np
 import pytest
 
-from auv_mujoco import Result
+from auv_mujoco import Result, simulate
 from auv_mujoco.metrics import hf_rms
 from auv_mujoco.report import PAPER_FIG5, AuditThresholds, audit, write_report
 from auv_mujoco.report.claims import CONDITIONAL, FAILS, HOLDS, NOT_MEASURED
+from auv_mujoco.report.fig5 import cell, extremes
 from auv_mujoco.report.quantities import overshoot_undershoot
-from auv_mujoco.report.tables import METRIC_COLUMNS, fmt
+from auv_mujoco.report.tables import METRIC_COLUMNS, fig5_table, fmt
 from auv_mujoco.run.execute import run_specs
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.study import RunSpec, Study, save_run
@@ -144,9 +145,9 @@ def test_report_metrics_table_holds_the_numbers_of_metrics_json(report_dir):
     assert [r[0] for r in rows] == [s.label for s in specs]
     for row in rows:
         metrics = json.loads((out / row[0] / "metrics.json").read_text())
-        for col, cell in zip(METRIC_COLUMNS, row[1:], strict=True):
-            assert cell == fmt(metrics[col])
-            assert float(cell) == pytest.approx(metrics[col], rel=5e-4, abs=1e-300)
+        for col, text in zip(METRIC_COLUMNS, row[1:], strict=True):
+            assert text == fmt(metrics[col])
+            assert float(text) == pytest.approx(metrics[col], rel=5e-4, abs=1e-300)
 
 
 def test_report_fig5_table_is_the_paper_beside_ours(report_dir):
@@ -193,3 +194,70 @@ def test_save_run_writes_steady_metrics_beside_metrics(tmp_path):
     assert json.loads((d / "spec.json").read_text())["label"] == "analytic-hybrid"
     steady = json.loads((d / "steady_metrics.json").read_text())
     assert steady["t_from"] == 5.0 and steady["hf_rms_tau"] == 0.0
+
+
+def _rows_of_every_table(md: str) -> list[list[str]]:
+    rows = []
+    for line in md.splitlines():
+        if line.startswith("| ") and not line.startswith("|---"):
+            rows.append([c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]])
+    return rows
+
+
+def test_fig5_note_states_the_measured_number_under_the_printed_eq13(report_dir):
+    out, _, paths = report_dir
+    md = paths["md"].read_text()
+    assert "Why ours differ: the paper defines neither overshoot nor undershoot" in md
+    # the printed Eq. 13 measured here, as the report re-runs it (same scenario and seed)
+    printed = {c: extremes(simulate(c, "analytic", duration=1.0, equivalent="paper"))
+               for c in ("fsmc", "hybrid")}
+    fsmc_x = printed["fsmc"][("undershoot", "x")][0]
+    assert 1e-3 < fsmc_x < 1e-2  # millimetres, against 0.69 m with the default law
+    assert f"FSMC x undershoot {fsmc_x:.3g} vs 0.013 m" in md
+    assert f"hybrid x undershoot {printed['hybrid'][('undershoot', 'x')][0]:.3g} vs 0.0025 m" in md
+    header, rows = _md_table(md, "Fig. 5 under the readings of Eqs. 11-13 (docs/readings.md)")
+    assert header[:5] == ["quantity", "paper FSMC", "paper hybrid", "FSMC, ours", "hybrid, ours"]
+    assert "FSMC, equivalent=paper" in header and "hybrid, surface=caputo" in header
+    col = header.index("FSMC, equivalent=paper")
+    for row, key in zip(rows, PAPER_FIG5, strict=True):
+        assert row[col] == cell(*printed["fsmc"][key])
+    # the study's own reading: the values of the table above, with the time of each
+    ours = overshoot_undershoot(json.loads((out / "analytic-fsmc" / "metrics.json").read_text()))
+    for row, key in zip(rows, PAPER_FIG5, strict=True):
+        assert row[3].split(" (")[0] == f"{ours[key]:.4g}"
+
+
+def test_fig5_table_drops_the_columns_of_runs_the_study_lacks():
+    specs = [RunSpec("fsmc"), RunSpec("hybrid"),
+             RunSpec("hybrid", "mujoco", options=(("hydrodynamics", "fluid"),))]
+    study = Study(specs, [synthetic((0.02, 0.0), controller="fsmc"), synthetic((0.01, 0.0)),
+                          synthetic((0.03, 0.0), engine="mujoco")])
+    t = fig5_table(study)
+    assert t.header == ("quantity", "paper FSMC", "paper hybrid", "ours FSMC (analytic)",
+                        "ours hybrid (analytic)", "ours hybrid (mujoco-fluid)")
+    assert all("n/a" not in row for row in t.rows)
+    assert "No column for FSMC on mujoco-fluid: the study has no such run" in t.note
+
+
+def test_partial_study_describes_only_its_runs(tmp_path):
+    specs = plan_study(("hybrid",), ("analytic",), noise=0.1, noise_run=10.0)
+    run_specs(specs, {"duration": 1.0}, tmp_path, workers=1)
+    study = Study.load(tmp_path, specs)
+    md = write_report(study, tmp_path, paper_readings=False)["md"].read_text()
+    for row in _rows_of_every_table(md):
+        if len(row) == 5 and row[3] == NOT_MEASURED:
+            continue  # a claim about FSMC, saying it needs the missing runs
+        assert "fsmc" not in " ".join(row).replace("u_FSMC", "").lower(), row
+    header, _ = _md_table(md, "Fig. 5: overshoot and undershoot, paper against ours")
+    assert header == ["quantity", "paper hybrid", "ours hybrid (analytic)"]
+    intro = md.split("\n\n")[1]
+    assert "FSMC" not in intro.replace("u_FSMC", "") and "MuJoCo" not in intro
+    assert "noise run sigma [N] | 10 (hybrid, plus sigma = 0)" in md
+    verdicts = {v.claim: v for v in audit(study)}
+    fsmc = verdicts["FSMC is robust to the external disturbance"]
+    assert fsmc.verdict == NOT_MEASURED
+    assert fsmc.reason.startswith("needs FSMC runs at sigma = 0")
+    assert fsmc.reason.endswith("(it ran: hybrid)")
+    best = verdicts["The proposed law performs best (tracks better than FSMC)"]
+    assert best.reason == ("needs FSMC runs at the paper's sigma, which this study does not "
+                           "have (it ran: hybrid)")

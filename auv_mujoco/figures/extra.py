@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 
 from auv_mujoco.figures.paper import LOG_FLOOR, error_norm
 from auv_mujoco.figures.registry import register_figure
-from auv_mujoco.figures.style import COLORS, envelope, new_figure
+from auv_mujoco.figures.style import AXIS_COLORS, COLORS, envelope, new_figure
 from auv_mujoco.metrics import STEADY_FROM_S, rms_error_norm
 from auv_mujoco.study import Study
 
@@ -15,6 +15,7 @@ __all__ = ["ZOOM_WINDOW_S", "control_runs"]
 
 ZOOM_WINDOW_S = 0.2  # [s] width of the zoomed control-signal window (chattering is per step)
 _ENGINE_STYLES = {"analytic": "-", "mujoco": "--", "mujoco-fluid": ":"}
+_SHORT = {"fsmc": "FSMC", "hybrid": "hybrid", "pd": "PD", "hybrid-sat": "hybrid-sat"}
 
 
 def control_runs(study: Study) -> list[tuple[str, object]]:
@@ -72,8 +73,10 @@ def control_signals(study: Study) -> Figure | None:
 
 @register_figure("engines_overlay")
 def engines_overlay(study: Study) -> Figure | None:
-    """Per controller: x and y on every engine, and each engine's distance from the
-    analytic trajectory ``|eta_engine - eta_analytic|`` on (x, y) [m] (log axis)."""
+    """Per controller: x and y on every engine (colour: the axis, line style: the engine),
+    and each engine's distance from the analytic trajectory ``|eta_engine -
+    eta_analytic|`` on (x, y) [m] on a log axis, floored at :data:`LOG_FLOOR` (stated on
+    the axis: engines that agree to rounding touch it)."""
     engines = study.engines()
     controllers = study.controllers()
     if "analytic" not in engines or len(engines) < 2 or not controllers:
@@ -88,22 +91,26 @@ def engines_overlay(study: Study) -> Figure | None:
                 continue
             ls = _ENGINE_STYLES.get(engine, "-.")
             for i, axis in enumerate("xy"):
-                top.plot(*envelope(r.t, r.eta[:, i]), ls=ls, color=COLORS.get(engine),
+                top.plot(*envelope(r.t, r.eta[:, i]), ls=ls, color=AXIS_COLORS[axis],
                          lw=1.0, label=f"{axis} {engine}")
             if engine != "analytic" and ref is not None and r.t.shape == ref.t.shape:
                 diff = np.maximum(np.hypot(*(r.eta - ref.eta)[:, :2].T), LOG_FLOOR)
-                bottom.semilogy(*envelope(r.t, diff), color=COLORS.get(engine), lw=1.0,
-                                label=engine)
+                bottom.semilogy(*envelope(r.t, diff), ls=ls, color=COLORS.get(engine),
+                                lw=1.0, label=engine)
+                if diff.max() <= LOG_FLOOR:
+                    bottom.text(0.02, 0.9, f"{engine}: below {LOG_FLOOR:g} m throughout",
+                                transform=bottom.transAxes, fontsize=7, va="top")
         top.set_title(c)
         top.set_ylabel("x, y [m]")
-        bottom.set_ylabel("|eta - eta_analytic| [m]")
+        bottom.set_ylabel(f"|eta - eta_analytic| [m]\n(floor {LOG_FLOOR:g} m)")
         bottom.set_xlabel("t [s]")
         for ax in (top, bottom):
             ax.grid(alpha=0.3)
         for ax in (top, bottom):
             if ax.get_lines():
                 ax.legend(loc="best", fontsize=7)
-    fig.suptitle("Analytic model against MuJoCo (Table 1 and fluid hydrodynamics)")
+    others = ", ".join(e for e in engines if e != "analytic")
+    fig.suptitle(f"Analytic model against {others} (paper scenario)")
     return fig
 
 
@@ -134,10 +141,10 @@ def baselines(study: Study) -> Figure | None:
     for c, r in runs:
         err.semilogy(*envelope(r.t, error_norm(r)), color=COLORS[c], lw=1.0, label=c)
     err.set_xlabel("t [s]")
-    err.set_ylabel("|e| [m]")
+    err.set_ylabel(f"|e| [m] (floor {LOG_FLOOR:g} m)")
     for ax in (trade, err):
         ax.grid(alpha=0.3, which="both")
     err.legend(loc="best", fontsize=8)
-    fig.suptitle(f"FSMC vs hybrid vs PD ({engine} engine, paper scenario): tracking against "
-                 "chattering")
+    names = " vs ".join(_SHORT.get(n, n) for n, _, _ in points)
+    fig.suptitle(f"{names} ({engine} engine, paper scenario): tracking against chattering")
     return fig

@@ -83,7 +83,7 @@ def tracking_errors(study: Study) -> Figure | None:
             log.semilogy(*envelope(r.t, np.maximum(np.abs(e), LOG_FLOOR)), color=COLORS[name],
                          lw=1.0, label=name)
         lin.set_ylabel(f"e_{axis} [m]")
-        log.set_ylabel(f"|e_{axis}| [m]")
+        log.set_ylabel(f"|e_{axis}| [m] (floor {LOG_FLOOR:g} m)")
         for ax in (lin, log):
             ax.grid(alpha=0.3)
     for ax in axes[-1]:
@@ -123,7 +123,7 @@ def noise_run(study: Study) -> Figure | None:
         if clean is not None:
             dev = np.maximum(np.hypot(*(r.eta - clean.eta)[:, :2].T), LOG_FLOOR)
             ax.semilogy(*envelope(r.t, dev), color=COLORS[name], lw=1.0, label=name)
-    ax.set_ylabel("|eta - eta(sigma=0)| [m]")
+    ax.set_ylabel(f"|eta - eta(sigma=0)| [m]\n(floor {LOG_FLOOR:g} m)")
     ax.set_xlabel("t [s]")
     ax.grid(alpha=0.3)
     axes[1, 0].set_xlabel("")

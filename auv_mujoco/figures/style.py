@@ -15,12 +15,13 @@ from matplotlib.figure import Figure
 
 from auv_mujoco.io import atomic_path
 
-__all__ = ["COLORS", "FORMATS", "REFERENCE_STYLE", "SVG_HASHSALT", "envelope", "new_figure",
-           "save_figure"]
+__all__ = ["AXIS_COLORS", "COLORS", "FORMATS", "REFERENCE_STYLE", "SVG_HASHSALT", "envelope",
+           "new_figure", "save_figure"]
 
 FORMATS = ("png", "svg")
 COLORS = {"fsmc": "#d62728", "hybrid": "#1f77b4", "pd": "#2ca02c", "hybrid-sat": "#9467bd",
           "analytic": "#1f77b4", "mujoco": "#ff7f0e", "mujoco-fluid": "#8c564b"}
+AXIS_COLORS = {"x": "#1f77b4", "y": "#d62728"}  # x and y of one run, told apart by colour
 REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0, "label": "reference"}
 _DPI = 110
 SVG_HASHSALT = "auv_mujoco"  # fixed salt of the SVG element ids: reproducible files

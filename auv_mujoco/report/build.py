@@ -8,12 +8,14 @@ from pathlib import Path
 from auv_mujoco.io import write_json, write_text
 from auv_mujoco.report.claims import AuditThresholds, Verdict, audit
 from auv_mujoco.report.document import Block, Figure, Heading, Text, Video, to_markdown
+from auv_mujoco.report.fig5 import Fig5Reading, explanation, fig5_readings
 from auv_mujoco.report.html import to_html
 from auv_mujoco.report.readings import readings_table, scenario_table
 from auv_mujoco.report.tables import (
     chattering_table,
     claims_table,
     cross_validation_table,
+    fig5_readings_table,
     fig5_table,
     fluid_table,
     metrics_table,
@@ -21,22 +23,65 @@ from auv_mujoco.report.tables import (
 )
 from auv_mujoco.study import Study
 
-__all__ = ["FIGURE_CAPTIONS", "build_blocks", "write_report"]
+__all__ = ["FIGURE_CAPTIONS", "build_blocks", "figure_caption", "introduction",
+           "write_report"]
 
 FIGURE_CAPTIONS = {
-    "fig3_xy_tracking": "Fig. 3 analogue: x and y against the reference, FSMC and hybrid.",
-    "fig4_psi": "Fig. 4 analogue: heading psi (not tracked; yaw is free).",
-    "fig5_errors": "Fig. 5 analogue: tracking errors e = eta_d - eta, linear and log |e|.",
-    "fig6_velocities": "Fig. 6 analogue: body-frame velocities u, v, r.",
+    "fig3_xy_tracking": "Fig. 3 analogue: x and y against the reference, {pair}.",
+    "fig4_psi": "Fig. 4 analogue: heading psi (not tracked; yaw is free), {pair}.",
+    "fig5_errors": "Fig. 5 analogue: tracking errors e = eta_d - eta, linear and log |e| "
+                   "(values below 1e-12 m drawn at 1e-12 m), {pair}.",
+    "fig6_velocities": "Fig. 6 analogue: body-frame velocities u, v, r, {pair}.",
     "fig7_noise": "Fig. 7 analogue: tracking under the noise run, and the deviation it "
-                  "causes from the sigma = 0 run.",
-    "control_signals": "Control signals tau_X, tau_Y: the whole run and a short window where "
-                       "the per-step switching (chattering) is visible.",
-    "engines_overlay": "Analytic model against MuJoCo (Table 1 and fluid): x, y and the "
-                       "distance between engines.",
-    "baselines": "FSMC vs hybrid vs PD baseline (and the boundary-layer hybrid): tracking "
-                 "error against chattering, and |e| over time.",
+                  "causes from the sigma = 0 run, {noise_pair}.",
+    "control_signals": "Control signals tau_X, tau_Y of {controls}: the whole run and a short "
+                       "window where the per-step switching (chattering) is visible.",
+    "engines_overlay": "Analytic model against {others}: x and y (colour: axis; line style: "
+                       "engine) and the distance between engines (log axis, floored at "
+                       "1e-12 m), per controller.",
+    "baselines": "{controls}: tracking error against chattering, and |e| over time.",
 }
+ENGINE_NAMES = {"analytic": "the analytic Table 1 model",
+                "mujoco": "MuJoCo (Table 1 hydrodynamics)",
+                "mujoco-fluid": "MuJoCo's own fluid model"}
+CONTROLLER_NAMES = {"fsmc": "fractional sliding-mode control (FSMC, Eqs. 11-21)",
+                    "hybrid": "the hybrid law u = u_FSMC + u_h (Eqs. 22-23)",
+                    "pd": "the PD baseline (the hybrid's u_h alone)"}
+_SHORT = {"fsmc": "FSMC", "hybrid": "hybrid", "pd": "PD", "hybrid-sat": "the boundary-layer "
+          "hybrid"}
+
+
+def _join(items: list[str]) -> str:
+    items = list(items)
+    if len(items) <= 1:
+        return "".join(items) or "none"
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _laws(study: Study, role: str = "paper", pair_only: bool = False) -> str:
+    names = [c for c in study.controllers(role) if not pair_only or c in ("fsmc", "hybrid")]
+    return _join([_SHORT.get(c, c) for c in names])
+
+
+def figure_caption(name: str, study: Study) -> str:
+    """The caption of figure ``name``, naming only the runs this study has."""
+    controls = [_SHORT.get(c, c) for c in study.controllers()]
+    if study.get("boundary-layer", study.first_engine("boundary-layer") or "", "hybrid"):
+        controls.append(_SHORT["hybrid-sat"])
+    others = [ENGINE_NAMES.get(e, e) for e in study.engines() if e != "analytic"]
+    text = FIGURE_CAPTIONS.get(name, name)
+    return text.format(pair=_laws(study, pair_only=True),
+                       noise_pair=_laws(study, "noise", pair_only=True),
+                       controls=_join(controls), others=_join(others))
+
+
+def introduction(study: Study) -> str:
+    """One sentence naming the laws and the engines this study ran."""
+    laws = [CONTROLLER_NAMES.get(c, c) for c in
+            dict.fromkeys(c for s in study.specs for c in [s.controller])]
+    engines = [ENGINE_NAMES.get(e, e) for e in
+               dict.fromkeys(s.engine_label for s in study.specs)]
+    return f"Planar AUV tracking with {_join(laws)}, on {_join(engines)}."
 
 
 def _nonempty(*tables):
@@ -45,21 +90,28 @@ def _nonempty(*tables):
 
 def build_blocks(study: Study, figures: dict[str, list[Path]], videos: list[tuple[Path, str]],
                  thresholds: AuditThresholds, verdicts: list[Verdict],
-                 timings: dict[str, float]) -> list[Block]:
-    """The report's blocks in reading order, ending with the claims audit."""
+                 timings: dict[str, float],
+                 readings: list[Fig5Reading] | None = None) -> list[Block]:
+    """The report's blocks in reading order, ending with the claims audit. ``readings``:
+    Fig. 5 under the paper's readings (:func:`auv_mujoco.report.fig5.fig5_readings`);
+    None computes the study's own reading only (no re-runs)."""
+    if readings is None:
+        readings = fig5_readings(study, alternatives=False)
+    why = explanation(readings)
     blocks: list[Block] = [
         Heading("auv_mujoco study report", 1),
-        Text("Planar AUV tracking with fractional sliding-mode control (FSMC) and the "
-             "hybrid FSMC + u_h law, on the analytic Table 1 model and in MuJoCo."),
+        Text(introduction(study)),
         Heading("Scenario and readings"), scenario_table(study), readings_table(study),
-        Heading("Ours against the paper"), fig5_table(study),
+        Heading("Ours against the paper"), *_nonempty(fig5_table(study)),
+        *(Text(paragraph) for paragraph in why),
+        *_nonempty(fig5_readings_table(readings)),
         Heading("Runs"), metrics_table(study), chattering_table(study),
         Heading("Engines"), *_nonempty(cross_validation_table(study), fluid_table(study)),
         Heading("Disturbance"), *_nonempty(noise_table(study)),
     ]
     if figures:
         blocks.append(Heading("Figures"))
-        blocks += [Figure(paths[0], FIGURE_CAPTIONS.get(name, name))
+        blocks += [Figure(paths[0], figure_caption(name, study))
                    for name, paths in figures.items()]
     if videos:
         blocks.append(Heading("Videos"))
@@ -79,14 +131,18 @@ def build_blocks(study: Study, figures: dict[str, list[Path]], videos: list[tupl
 def write_report(study: Study, directory, *, figures: dict[str, list[Path]] | None = None,
                  videos: list[tuple[Path, str]] | None = None,
                  thresholds: AuditThresholds | None = None,
-                 timings: dict[str, float] | None = None) -> dict[str, Path]:
+                 timings: dict[str, float] | None = None,
+                 paper_readings: bool = True) -> dict[str, Path]:
     """Write ``report.md``, ``report.html`` and ``claims.json`` under ``directory``,
-    each whole or not at all; returns their paths by kind."""
+    each whole or not at all; returns their paths by kind. ``paper_readings``: re-run
+    the study's FSMC and hybrid under the paper's other readings of Eqs. 11-13 for the
+    Fig. 5 comparison (analytic engine, about a second per 100 s run)."""
     d = Path(directory)
     thresholds = thresholds or AuditThresholds()
     verdicts = audit(study, thresholds)
+    readings = fig5_readings(study, alternatives=paper_readings)
     blocks = build_blocks(study, figures or {}, videos or [], thresholds, verdicts,
-                          timings or {})
+                          timings or {}, readings)
     paths = {"md": d / "report.md", "html": d / "report.html", "claims": d / "claims.json"}
     write_text(paths["md"], to_markdown(blocks, d))
     write_text(paths["html"], to_html(blocks, d, "auv_mujoco study report"))

@@ -81,13 +81,35 @@ def _noise_deviations(study: Study, controller: str) -> dict[str, tuple[float, f
     return out if len(out) == 2 else None
 
 
+_ROLE_TEXT = {"paper": "the paper's sigma", "noise-free": "sigma = 0",
+              "noise": "the noise run's sigma", "boundary-layer": "a boundary layer"}
+
+
+def _missing(study: Study, needed: str | tuple[str, ...], roles=("paper",)) -> str:
+    """Why a claim is not measured: the runs it needs that this study lacks, and the
+    laws it ran."""
+    needed = (needed,) if isinstance(needed, str) else needed
+    names = {"fsmc": "FSMC"}
+    lacks = []
+    for c in needed:
+        missing = [_ROLE_TEXT[r] for r in roles if c not in study.controllers(r)]
+        if missing:
+            lacks.append(f"{names.get(c, c)} runs at " + ", ".join(missing))
+    ran = ", ".join(dict.fromkeys(s.controller for s in study.specs)) or "none"
+    if not lacks:  # every law ran, but not on one engine together
+        return (f"needs {' and '.join(names.get(c, c) for c in needed)} runs on the same "
+                f"engine; this study ran: {ran}")
+    return f"needs {'; '.join(lacks)}, which this study does not have (it ran: {ran})"
+
+
 def _robustness(study: Study, th: AuditThresholds, controller: str, claim: str,
                 source: str) -> Verdict:
     devs = _noise_deviations(study, controller)
     measurement = (f"largest (x, y) distance between the {controller} run under E(t) and the "
                    f"same run with sigma = 0 (tolerance {th.robust_deviation_m:g} m)")
     if devs is None:
-        return Verdict(claim, source, measurement, NOT_MEASURED, "no sigma = 0 / noise runs")
+        return Verdict(claim, source, measurement, NOT_MEASURED,
+                       _missing(study, controller, ("noise-free", "paper", "noise")))
     (s_p, d_p), (s_n, d_n) = devs["paper"], devs["noise"]
     text = f"{d_p:.3g} m at sigma = {s_p:g} N; {d_n:.3g} m at sigma = {s_n:g} N"
     tol = th.robust_deviation_m
@@ -114,7 +136,7 @@ def hybrid_no_chattering(study: Study, th: AuditThresholds) -> Verdict:
     engine = study.first_engine()
     hyb, fsmc = (study.steady_of("paper", engine, c) for c in ("hybrid", "fsmc"))
     if hyb is None:
-        return Verdict(claim, source, measurement, NOT_MEASURED, "no hybrid run")
+        return Verdict(claim, source, measurement, NOT_MEASURED, _missing(study, "hybrid"))
     g = study.get("paper", engine, "hybrid").metadata.get("gains", {})
     text = (f"hybrid ({g.get('switching', '?')}(s), K_s = {g.get('K_s', '?')} N, {engine}) "
             f"{hyb['hf_rms_tau']:.3g} N")
@@ -156,7 +178,8 @@ def hybrid_lower_overshoot(study: Study, th: AuditThresholds) -> Verdict:
             if not _lower(oh[key], of[key]):
                 failed.append(f"{key[1]} {key[0]} on {engine}: {oh[key]:.3g} vs {of[key]:.3g} m")
     if not checked:
-        return Verdict(claim, source, measurement, NOT_MEASURED, "no FSMC/hybrid pair")
+        return Verdict(claim, source, measurement, NOT_MEASURED,
+                       _missing(study, ("fsmc", "hybrid")))
     if not failed:
         return Verdict(claim, source, measurement, HOLDS,
                        f"all {checked} comparisons lower for the hybrid")
@@ -186,6 +209,7 @@ def hybrid_best(study: Study, th: AuditThresholds) -> Verdict:
         wins += rms["hybrid"] < rms["fsmc"]
         parts.append(f"{engine}: " + ", ".join(f"{c} {v:.3g} m" for c, v in rms.items()))
     if not total:
-        return Verdict(claim, source, measurement, NOT_MEASURED, "no FSMC/hybrid pair")
+        return Verdict(claim, source, measurement, NOT_MEASURED,
+                       _missing(study, ("fsmc", "hybrid")))
     verdict = HOLDS if wins == total else CONDITIONAL if wins else FAILS
     return Verdict(claim, source, measurement, verdict, "; ".join(parts))

@@ -33,7 +33,8 @@ def scenario_table(study: Study) -> Table:
     ]
     noise = [s.noise_std for s in study.specs if s.role == "noise"]
     if noise:
-        rows.append(("noise run sigma [N]", fmt(noise[0]) + " (FSMC and hybrid, plus sigma = 0)"))
+        laws = " and ".join({"fsmc": "FSMC"}.get(c, c) for c in study.controllers("noise"))
+        rows.append(("noise run sigma [N]", fmt(noise[0]) + f" ({laws}, plus sigma = 0)"))
     versions = meta.get("versions", {})
     rows.append(("versions", ", ".join(f"{k} {v}" for k, v in sorted(versions.items()))))
     return Table("Scenario (the paper's Section 6)", ("setting", "value"), tuple(rows))

@@ -12,6 +12,8 @@ import math
 
 from auv_mujoco.metrics import deviation, rms_difference, rms_error_norm
 from auv_mujoco.report.claims import Verdict
+from auv_mujoco.report.fig5 import NAMES, Fig5Reading, cell
+from auv_mujoco.report.fig5 import PAPER_CONTROLLERS as FIG5_CONTROLLERS
 from auv_mujoco.report.quantities import PAPER_FIG5, overshoot_undershoot
 from auv_mujoco.study import Study
 
@@ -23,6 +25,8 @@ __all__ = [
     "chattering_table",
     "claims_table",
     "cross_validation_table",
+    "fig5_columns",
+    "fig5_readings_table",
     "fig5_table",
     "fluid_table",
     "fmt",
@@ -70,22 +74,65 @@ def chattering_table(study: Study) -> Table:
                  "HF RMS tau: RMS amplitude of the (X, Y) control above 5 Hz [N].")
 
 
-def fig5_table(study: Study) -> Table:
-    engines = [e for e in study.engines()
-               if study.metrics_of("paper", e, "fsmc") or study.metrics_of("paper", e, "hybrid")]
-    ours = {e: {c: study.metrics_of("paper", e, c) for c in ("fsmc", "hybrid")} for e in engines}
-    header = ["quantity", "paper FSMC", "paper hybrid"]
+def fig5_columns(study: Study) -> tuple[list[str], list[tuple[str, str]], list[tuple[str, str]]]:
+    """``(controllers, columns, absent)`` of the Fig. 5 table: the paper's laws the study
+    ran, the ``(engine, controller)`` pairs with a paper-role run, and the pairs absent
+    on an engine that ran the other law (so a column would be all ``n/a``)."""
+    engines = study.engines()
+    controllers = [c for c in FIG5_CONTROLLERS
+                   if any(study.metrics_of("paper", e, c) for e in engines)]
+    columns, absent = [], []
     for e in engines:
-        header += [f"ours FSMC ({e})", f"ours hybrid ({e})"]
+        ran = [c for c in controllers if study.metrics_of("paper", e, c)]
+        columns += [(e, c) for c in ran]
+        if ran:
+            absent += [(e, c) for c in controllers if c not in ran]
+    return controllers, columns, absent
+
+
+def fig5_table(study: Study) -> Table:
+    controllers, columns, absent = fig5_columns(study)
+    header = ["quantity", *(f"paper {NAMES[c]}" for c in controllers),
+              *(f"ours {NAMES[c]} ({e})" for e, c in columns)]
     rows = []
-    for key, (p_fsmc, p_hyb) in PAPER_FIG5.items():
-        row = [f"{key[1]} {key[0]} [m]", fmt(p_fsmc), fmt(p_hyb)]
-        for e in engines:
-            row += [fmt(overshoot_undershoot(m)[key]) if m else "n/a" for m in ours[e].values()]
-        rows.append(tuple(row))
+    for key, paper in PAPER_FIG5.items():
+        ours = [overshoot_undershoot(study.metrics_of("paper", e, c))[key] for e, c in columns]
+        rows.append((f"{key[1]} {key[0]} [m]",
+                     *(fmt(paper[FIG5_CONTROLLERS.index(c)]) for c in controllers),
+                     *map(fmt, ours)))
+    note = ("overshoot = max(0, -min_t e), undershoot = max(0, max_t e), e = eta_d - eta, "
+            "from e_*_min / e_*_max of metrics.json.")
+    if absent:
+        note += " No column for " + ", ".join(f"{NAMES[c]} on {e}" for e, c in absent) + (
+            ": the study has no such run (MuJoCo's fluid model is run for the hybrid only "
+            "unless asked for more).")
     return Table("Fig. 5: overshoot and undershoot, paper against ours", tuple(header),
-                 tuple(rows), "overshoot = max(0, -min_t e), undershoot = max(0, max_t e), "
-                 "e = eta_d - eta, from e_*_min / e_*_max of metrics.json.")
+                 tuple(rows) if columns else (), note)
+
+
+def fig5_readings_table(readings: list[Fig5Reading]) -> Table:
+    """Fig. 5's numbers under each reading (:mod:`auv_mujoco.report.fig5`), with the time
+    of each extremum."""
+    controllers = [c for c in FIG5_CONTROLLERS if any(c in r.values or c in r.missing
+                                                      for r in readings)]
+    header = ["quantity", *(f"paper {NAMES[c]}" for c in controllers)]
+    for r in readings:
+        short = "ours" if r.option is None else f"{r.option[0]}={r.option[1]}"
+        header += [f"{NAMES[c]}, {short}" for c in controllers]
+    rows = []
+    for key, paper in PAPER_FIG5.items():
+        row = [f"{key[1]} {key[0]} [m]",
+               *(fmt(paper[FIG5_CONTROLLERS.index(c)]) for c in controllers)]
+        for r in readings:
+            row += [cell(*r.values[c][key]) if c in r.values else "no result"
+                    for c in controllers]
+        rows.append(tuple(row))
+    return Table("Fig. 5 under the readings of Eqs. 11-13 (docs/readings.md)", tuple(header),
+                 tuple(rows) if readings else (),
+                 "Same definitions as above, from the trajectories; t is when the extremum "
+                 "happens. The other readings are re-runs of the study's "
+                 + " and ".join(NAMES[c] for c in controllers) + " on the analytic engine "
+                 "(scenario, gains and seed of the study) changing only that option.")
 
 
 def _pair_rows(study: Study, engine: str, base: str, role: str = "paper"):
