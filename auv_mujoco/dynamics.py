@@ -2,13 +2,16 @@
 
 Frames: ``eta = (x, y, psi)`` earth frame [m, m, rad]; ``nu = (u, v, r)`` body frame
 [m/s, m/s, rad/s]; ``tau = (X, Y, N)`` body-frame force [N, N] and moment [N m].
-All functions are pure and take numpy arrays of shape (3,).
+All functions are pure and take numpy arrays of shape (3,); the laws themselves are
+:mod:`auv_mujoco.laws.vehicle` (the compiled loops inline the same functions).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from auv_mujoco.laws import vehicle as law
+from auv_mujoco.laws.records import vehicle
 from auv_mujoco.params import AUVParams
 
 __all__ = [
@@ -43,21 +46,14 @@ def D_matrix(params: AUVParams, nu: np.ndarray) -> np.ndarray:
 
 def eta_dot(eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
     """Kinematics eta_dot = R(psi) nu (Eq. 1), earth frame."""
-    c, s = np.cos(eta[2]), np.sin(eta[2])
-    u, v, r = nu
-    return np.array([c * u - s * v, s * u + c * v, r])
+    return np.array(law.kinematics(float(eta[2]), *map(float, nu)))
 
 
 def body_acceleration(params: AUVParams, nu: np.ndarray, tau: np.ndarray,
                       disturbance: np.ndarray | None = None) -> np.ndarray:
     """nu_dot = M^-1 (-C(nu) nu - D(nu) nu + tau + E) (Eq. 2), body frame."""
-    u, v, r = nu
-    m_u, m_v, m_r = params.m_u, params.m_v, params.m_r
-    d = params.linear_damping + params.quadratic_damping * np.abs(nu)
-    f = np.array([m_v * v * r, -m_u * u * r, (m_u - m_v) * u * v]) - d * nu + tau
-    if disturbance is not None:
-        f = f + disturbance
-    return f / np.array([m_u, m_v, m_r])
+    f = np.asarray(tau, float) if disturbance is None else np.asarray(tau, float) + disturbance
+    return np.array(law.body_acceleration(vehicle(params), *map(float, nu), *map(float, f)))
 
 
 def earth_acceleration_split(params: AUVParams, eta: np.ndarray,
@@ -67,17 +63,10 @@ def earth_acceleration_split(params: AUVParams, eta: np.ndarray,
     Returns ``(a0, Q)``: ``a0 = R_dot nu + R M^-1 (-C nu - D nu)`` [m/s^2, m/s^2,
     rad/s^2] and the 3x3 input matrix ``Q``. (The paper's ``R_dot / R`` is R_dot R^T.)
     """
-    R = R_matrix(eta[2])
-    r = nu[2]
-    R_dot = r * np.array([[-R[1, 0], -R[0, 0], 0.0], [R[0, 0], -R[1, 0], 0.0],
-                          [0.0, 0.0, 0.0]])
-    nu_dot0 = body_acceleration(params, nu, np.zeros(3))
-    # Explicit products, not `@`: numpy's 3x3 matmul goes through BLAS, whose rounding
-    # (FMA, order) varies by platform; auv_mujoco.compiled repeats these exactly.
-    a0 = np.array([R_dot[i, 0] * nu[0] + R_dot[i, 1] * nu[1] + R_dot[i, 2] * nu[2]
-                   + (R[i, 0] * nu_dot0[0] + R[i, 1] * nu_dot0[1] + R[i, 2] * nu_dot0[2])
-                   for i in range(3)])
-    Q = R / np.array([params.m_u, params.m_v, params.m_r])
+    p, (u, v, r) = vehicle(params), map(float, nu)
+    a0_x, a0_y = law.earth_a0(p, float(eta[2]), u, v, r)
+    a0 = np.array([a0_x, a0_y, law.body_acceleration(p, u, v, r, 0.0, 0.0, 0.0)[2]])
+    Q = R_matrix(eta[2]) / np.array([params.m_u, params.m_v, params.m_r])
     return a0, Q
 
 

@@ -1,12 +1,17 @@
-"""Reference paths eta_d(t) with analytic derivatives (the paper's Section 6), earth frame."""
+"""Reference paths eta_d(t) with analytic derivatives (the paper's Section 6), earth frame.
+
+Each path's law is :func:`auv_mujoco.laws.reference.reference_xy` on its record
+(:attr:`Reference.path`), the function the compiled loops inline.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
+from auv_mujoco.laws.records import PathParams, path_params
+from auv_mujoco.laws.reference import reference_xy
 from auv_mujoco.registry import Registry
 from auv_mujoco.validation import check_finite, check_positive
 
@@ -16,8 +21,14 @@ __all__ = ["REFERENCES", "CircleReference", "Reference", "SineReference", "make_
 class Reference:
     """A path: ``__call__(t) -> (eta_d, eta_d_dot, eta_d_ddot)``, each shape (3,)."""
 
-    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    @property
+    def path(self) -> PathParams:
+        """The record of this path (``reference_xy``'s argument)."""
         raise NotImplementedError
+
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        x, y, vx, vy, ax, ay = reference_xy(self.path, float(t))
+        return np.array([x, y, 0.0]), np.array([vx, vy, 0.0]), np.array([ax, ay, 0.0])
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """eta_d at every time of ``t``: shape (len(t), 3)."""
@@ -40,11 +51,10 @@ class SineReference(Reference):
         check_finite("reference.amplitude_y", self.amplitude_y)
         check_positive("reference.omega", self.omega)
 
-    def __call__(self, t: float):
-        w = self.omega
-        s, c = math.sin(w * t), math.cos(w * t)
-        a = np.array([self.amplitude_x, self.amplitude_y, 0.0])
-        return a * s, a * (w * c), a * (-w * w * s)
+    @property
+    def path(self) -> PathParams:
+        return path_params("sine", amplitude_x=self.amplitude_x,
+                           amplitude_y=self.amplitude_y, omega=self.omega)
 
     def sample(self, t):
         t = np.asarray(t, dtype=float)
@@ -68,13 +78,10 @@ class CircleReference(Reference):
         check_finite("reference.center_x", self.center_x)
         check_finite("reference.center_y", self.center_y)
 
-    def __call__(self, t: float):
-        R, w = self.radius, self.omega
-        s, c = math.sin(w * t), math.cos(w * t)
-        pos = np.array([self.center_x + R * c, self.center_y + R * s, 0.0])
-        vel = np.array([-R * w * s, R * w * c, 0.0])
-        acc = np.array([-R * w * w * c, -R * w * w * s, 0.0])
-        return pos, vel, acc
+    @property
+    def path(self) -> PathParams:
+        return path_params("circle", radius=self.radius, omega=self.omega,
+                           center_x=self.center_x, center_y=self.center_y)
 
 
 REFERENCES = Registry("reference")

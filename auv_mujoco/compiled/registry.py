@@ -12,11 +12,8 @@ from auv_mujoco.reference import CircleReference, SineReference
 __all__ = ["LAWS", "LOOPS", "REFERENCES", "available", "loop_module", "unsupported_reason"]
 
 # Exact classes (a subclass may change the law, so it takes the pure path).
-LAWS = {FSMCController: "sliding", HybridController: "sliding", PDController: "pd"}
-REFERENCES = {
-    SineReference: ("sine", lambda r: (r.amplitude_x, r.amplitude_y, r.omega)),
-    CircleReference: ("circle", lambda r: (r.radius, r.omega, r.center_x, r.center_y)),
-}
+LAWS = (FSMCController, HybridController, PDController)
+REFERENCES = (SineReference, CircleReference)
 # Engine name -> the module whose run_loop drives it (imported only when used). Only the
 # registered class itself qualifies (a subclass may change the plant).
 LOOPS = {"analytic": "auv_mujoco.compiled.loop", "mujoco": "auv_mujoco.compiled.mujoco_loop"}

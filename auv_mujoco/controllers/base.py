@@ -1,13 +1,18 @@
-"""Controller interface, registry and the small pieces every law shares."""
+"""Controller interface, registry and the small pieces every law shares.
+
+The laws are :mod:`auv_mujoco.laws.control` (the functions the compiled loops inline);
+a controller holds their records (``law``: gains and option codes; its memory) and
+turns arrays into the laws' scalars and back.
+"""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from auv_mujoco.controllers.gains import ControllerGains
-from auv_mujoco.dynamics import wrap_angle
+from auv_mujoco.laws import control as law
+from auv_mujoco.laws.options import KINDS, code
+from auv_mujoco.laws.records import law_params
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import Reference
 from auv_mujoco.registry import Registry
@@ -24,6 +29,7 @@ class Controller:
     """
 
     name = "controller"
+    kind = "pd"  # the law family (laws.options.KINDS)
 
     def __init__(self, params: AUVParams, gains: ControllerGains, reference: Reference,
                  dt: float, *, capacity: int = 1024):
@@ -32,16 +38,20 @@ class Controller:
         self.reference = reference
         self.dt = dt
         self.capacity = capacity
-        self._sat = None if gains.saturation is None else np.asarray(gains.saturation)
+        self.law = law_params(gains, dt, kind=code(KINDS, self.kind), hybrid=self.hybrid)
+
+    @property
+    def hybrid(self) -> float:
+        """Weight of u_h added to the law: 0 (none), +1 or -1 (Eq. 22's sign)."""
+        return 0.0
 
     def reset(self) -> None:
         """Forget any memory (start of a run)."""
 
     def __call__(self, t: float, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
         tau = self.control(t, eta, nu)
-        tau[2] = self.yaw_moment(eta, nu) if self.gains.yaw == "hold" else 0.0
-        if self._sat is not None:
-            np.clip(tau, -self._sat, self._sat, out=tau)
+        tau[0], tau[1], tau[2] = law.yaw_and_limits(self.law, float(eta[2]), float(nu[2]),
+                                                    float(tau[0]), float(tau[1]))
         return tau
 
     def control(self, t: float, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
@@ -50,19 +60,26 @@ class Controller:
 
     def yaw_moment(self, eta: np.ndarray, nu: np.ndarray) -> float:
         """``yaw = "hold"``: PD toward psi = 0 [N m]."""
-        return -self.gains.yaw_kp * float(wrap_angle(eta[2])) - self.gains.yaw_kd * nu[2]
+        return law.yaw_hold(self.law, float(eta[2]), float(nu[2]))
 
     def hybrid_force(self, e: np.ndarray, e_dot: np.ndarray) -> np.ndarray:
         """``u_h = K1 e + K2 e_dot + K3 sign(e)|e|^(1/2)`` (Eq. 23), earth frame [N]."""
-        g = self.gains
-        return (np.asarray(g.K1) * e + np.asarray(g.K2) * e_dot
-                + np.asarray(g.K3) * np.sign(e) * np.sqrt(np.abs(e)))
+        return np.array(law.hybrid_force(self.law, *map(float, e), *map(float, e_dot)))
 
     @staticmethod
     def to_body(psi: float, f_xy: np.ndarray) -> np.ndarray:
         """Rotate an earth-frame (x, y) vector into the body frame, R2(psi)^T f."""
-        c, s = math.cos(psi), math.sin(psi)
-        return np.array([c * f_xy[0] + s * f_xy[1], -s * f_xy[0] + c * f_xy[1]])
+        return np.array(law.to_body(float(psi), float(f_xy[0]), float(f_xy[1])))
+
+    def reference_at(self, t: float) -> tuple[float, ...]:
+        """The laws' reference tuple at ``t``: (x, y) of eta_d, eta_d_dot, eta_d_ddot."""
+        p, v, a = self.reference(t)
+        return float(p[0]), float(p[1]), float(v[0]), float(v[1]), float(a[0]), float(a[1])
+
+    @staticmethod
+    def state(eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        """The laws' state ``x = (eta, nu)`` (6 floats)."""
+        return np.concatenate([np.asarray(eta, float), np.asarray(nu, float)])
 
 
 CONTROLLERS = Registry("controller")

@@ -7,6 +7,13 @@ import dataclasses
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.fractional.weights import check_order
+from auv_mujoco.laws.options import (  # the choices, defined once with the laws' codes
+    EQUIVALENT_FORMS,
+    HYBRID_SIGNS,
+    SURFACES,
+    SWITCHING,
+    YAW_MODES,
+)
 from auv_mujoco.validation import (
     check_choice,
     check_int,
@@ -16,11 +23,6 @@ from auv_mujoco.validation import (
 
 __all__ = ["ControllerGains", "EQUIVALENT_FORMS", "SURFACES", "SWITCHING", "YAW_MODES"]
 
-SURFACES = ("rl", "caputo")
-EQUIVALENT_FORMS = ("discrete", "continuous", "paper")
-HYBRID_SIGNS = ("+", "paper")
-YAW_MODES = ("free", "hold")
-SWITCHING = ("sign", "sat")
 
 
 @dataclasses.dataclass(frozen=True)

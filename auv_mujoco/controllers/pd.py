@@ -5,19 +5,17 @@ from __future__ import annotations
 import numpy as np
 
 from auv_mujoco.controllers.base import Controller, register_controller
-from auv_mujoco.dynamics import eta_dot
+from auv_mujoco.laws.control import pd_tau
 
 __all__ = ["PDController"]
 
 
 @register_controller("pd")
 class PDController(Controller):
-    """``tau_xy = R2(psi)^T u_h(e, e_dot)``: shows what the fractional sliding part adds."""
+    """``tau_xy = R2(psi)^T u_h(e, e_dot)``: shows what the fractional sliding part adds
+    (:func:`auv_mujoco.laws.control.pd_tau`)."""
 
     def control(self, t, eta, nu):
-        eta_d, eta_d_dot, _ = self.reference(t)
-        e = eta_d[:2] - eta[:2]
-        e_dot = eta_d_dot[:2] - eta_dot(eta, nu)[:2]
         tau = np.zeros(3)
-        tau[:2] = self.to_body(eta[2], self.hybrid_force(e, e_dot))
+        tau[:2] = pd_tau(self.state(eta, nu), self.law, self.reference_at(t))
         return tau

@@ -4,23 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.dynamics import body_acceleration, eta_dot
 from auv_mujoco.engines.base import Engine, register_engine
+from auv_mujoco.laws import vehicle as law
+from auv_mujoco.laws.records import vehicle
 
 __all__ = ["AnalyticEngine", "rk4_step"]
 
 
-def _deriv(params, x, force):
-    return np.concatenate([eta_dot(x[:3], x[3:]), body_acceleration(params, x[3:], force)])
-
-
 def rk4_step(params, x: np.ndarray, force: np.ndarray, h: float) -> np.ndarray:
-    """One RK4 step of the state ``x = (eta, nu)`` with ``force = tau + E`` held."""
-    k1 = _deriv(params, x, force)
-    k2 = _deriv(params, x + 0.5 * h * k1, force)
-    k3 = _deriv(params, x + 0.5 * h * k2, force)
-    k4 = _deriv(params, x + h * k3, force)
-    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    """One RK4 step of the state ``x = (eta, nu)`` with ``force = tau + E`` held
+    (:func:`auv_mujoco.laws.vehicle.rk4_step`); returns the new state."""
+    p = params if isinstance(params, tuple) else vehicle(params)
+    x = np.array(x, dtype=float)
+    law.rk4_step(p, x, *map(float, force), float(h), np.empty((4, 6)), np.empty(6))
+    return x
 
 
 @register_engine("analytic")
@@ -29,9 +26,10 @@ class AnalyticEngine(Engine):
 
     def reset(self, eta0, nu0):
         self._x = np.concatenate([np.asarray(eta0, float), np.asarray(nu0, float)])
+        self._vehicle = vehicle(self.params)
 
     def state(self):
         return self._x[:3].copy(), self._x[3:].copy()
 
     def step(self, tau, disturbance):
-        self._x = rk4_step(self.params, self._x, tau + disturbance, self.dt)
+        self._x = rk4_step(self._vehicle, self._x, tau + disturbance, self.dt)

@@ -43,6 +43,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.fractional.weights import gl_weights
+from auv_mujoco.laws.gl import pending_row
 from auv_mujoco.validation import check_finite, check_int, check_positive
 
 __all__ = ["FastGL", "window_error_bound"]
@@ -134,13 +135,8 @@ class FastGL:
     def pending_sum(self) -> np.ndarray:
         """``sum_{j>=1} w_j x_{n-j}`` for the next sample n (shape ``(dim,)``)."""
         n = self._n
-        k = min(n, self.head)
-        if k == 0:
-            return self._acc[:, n].copy()
-        terms = self._x[:, n - k : n][:, ::-1] * self.head_weights[1 : k + 1]
-        chains = [np.cumsum(terms[:, r::HEAD_CHAINS], axis=1)[:, -1] if r < k else 0.0
-                  for r in range(HEAD_CHAINS)]  # lag j in chain (j-1) mod 4, j ascending
-        return self._acc[:, n] + ((chains[0] + chains[1]) + (chains[2] + chains[3]))
+        return np.array([pending_row(self._x, self._acc, self.head_weights, self.head, n, d)
+                         for d in range(self.dim)])
 
     def push(self, x) -> np.ndarray:
         """Append sample ``x`` and return D^mu at it (shape ``(dim,)``)."""

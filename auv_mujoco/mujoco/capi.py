@@ -50,6 +50,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from auv_mujoco.laws.hydro import COEF_NAMES, applied_force
+
 __all__ = ["CAPACITY", "HOOK", "ROW", "TABLE", "active_vehicles", "address", "c_call",
            "last_warning", "library", "mj_step_address", "passive_hook",
            "unavailable_reason", "warnings_captured"]
@@ -202,10 +204,11 @@ def _compiled():
 
     f64_at, i64_at, call = _intrinsics()
     table_address, row_size, n_total = _TABLE_ADDRESS, ROW, (CAPACITY + 1) * ROW
+    n_coef = len(COEF_NAMES)
 
     @numba.cfunc(types.void(types.int64, types.int64), nopython=True)
     def _passive(model, data):
-        """The applied terms of ``hydrodynamics.applied_force`` (same float order)."""
+        """Adds ``laws.hydro.applied_force`` (the function itself) to qfrc_passive."""
         table = numba.carray(i64_at(table_address), n_total)
         b = 0
         for row in range(1, table[0] + 1):
@@ -223,17 +226,14 @@ def _compiled():
         w_x = numba.carray(f64_at(table[b + 2]), 1)[0]
         w_y = numba.carray(f64_at(table[b + 3]), 1)[0]
         r = numba.carray(f64_at(table[b + 4]), 1)[0]
-        k = numba.carray(f64_at(table[b + 8]), 12)
-        c, s = np.cos(psi), np.sin(psi)
-        u, v = c * w_x + s * w_y, -s * w_x + c * w_y
-        f_x = k[0] * v * r - k[3] * u - k[5] * abs(u) * u + k[7] * k[9]
-        f_y = k[1] * u * r - k[4] * v - k[6] * abs(v) * v + k[8] * k[10]
+        coef = numba.carray(f64_at(table[b + 8]), n_coef)
+        f_x, f_y, f_n = applied_force(coef, psi, w_x, w_y, r)
         out_x = numba.carray(f64_at(table[b + 5]), 1)
         out_y = numba.carray(f64_at(table[b + 6]), 1)
         out_n = numba.carray(f64_at(table[b + 7]), 1)
-        out_x[0] += c * f_x - s * f_y
-        out_y[0] += s * f_x + c * f_y
-        out_n[0] += k[2] * u * v + k[11]
+        out_x[0] += f_x
+        out_y[0] += f_y
+        out_n[0] += f_n
 
     return _passive, _passive.ctypes
 

@@ -18,17 +18,19 @@ The applied terms, evaluated at every RK4 stage by the passive callback, are
     F_Y = k_yur u r - lin_y v - quad_y |v| v + s_v E_Y         (body frame, [N, N, N m])
     F_N = k_uv u v + E_N
 
-held in a coefficient vector laid out as :data:`COEF_NAMES`.
+held in a coefficient vector laid out as :data:`COEF_NAMES`; the law is
+:func:`auv_mujoco.laws.hydro.applied_force`, which the compiled passive callback of
+:mod:`capi` calls too.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import mujoco
 import numpy as np
 
+from auv_mujoco.laws.hydro import COEF_NAMES, DISTURBANCE, applied_force
 from auv_mujoco.mujoco.model import VehicleIds
 from auv_mujoco.params import AUVParams
 from auv_mujoco.validation import check_vector
@@ -45,11 +47,6 @@ __all__ = [
     "configure",
     "table1_split",
 ]
-
-COEF_NAMES = ("k_xvr", "k_yur", "k_uv", "lin_x", "lin_y", "quad_x", "quad_y",
-              "s_u", "s_v", "E_X", "E_Y", "E_N")
-DISTURBANCE = slice(9, 12)  # where the held body-frame disturbance E lives
-
 
 @dataclasses.dataclass(frozen=True)
 class FluidMedium:
@@ -168,15 +165,3 @@ HYDRODYNAMICS = {"table1": configure_table1, "fluid": configure_fluid}
 def configure(mode: str, model, ids: VehicleIds, params: AUVParams) -> np.ndarray:
     """Apply hydrodynamics ``mode`` (a key of :data:`HYDRODYNAMICS`) to ``model``."""
     return HYDRODYNAMICS[mode](model, ids, params)
-
-
-def applied_force(coef: np.ndarray, psi: float, w_x: float, w_y: float,
-                  r: float) -> tuple[float, float, float]:
-    """Applied generalized force on (x, y, yaw) [N, N, N m] at earth-frame velocity
-    ``(w_x, w_y, r)`` and heading ``psi``: the body-frame terms above, rotated by R2."""
-    c, s = math.cos(psi), math.sin(psi)
-    u, v = c * w_x + s * w_y, -s * w_x + c * w_y
-    (k_xvr, k_yur, k_uv, lin_x, lin_y, quad_x, quad_y, s_u, s_v, e_x, e_y, e_n) = coef
-    f_x = k_xvr * v * r - lin_x * u - quad_x * abs(u) * u + s_u * e_x
-    f_y = k_yur * u * r - lin_y * v - quad_y * abs(v) * v + s_v * e_y
-    return c * f_x - s * f_y, s * f_x + c * f_y, k_uv * u * v + e_n

@@ -1,0 +1,32 @@
+"""The options of the laws, defined once: the choices ``ControllerGains`` validates and
+the integer codes the compiled laws compare (a choice's index in its tuple)."""
+
+from __future__ import annotations
+
+__all__ = ["CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD", "HYBRID_SIGNS",
+           "KINDS", "MUJOCO", "OK", "PD", "REFERENCE_KINDS", "SAT", "SINE", "STATE", "STATUS",
+           "SURFACES", "SWITCHING", "TAU", "YAW_MODES", "code"]
+
+SURFACES = ("rl", "caputo")
+EQUIVALENT_FORMS = ("discrete", "continuous", "paper")
+HYBRID_SIGNS = ("+", "paper")
+YAW_MODES = ("free", "hold")
+SWITCHING = ("sign", "sat")
+KINDS = ("pd", "sliding")  # the law family of a controller
+REFERENCE_KINDS = ("sine", "circle")
+STATUS = ("ok", "state", "tau", "mujoco")  # how a compiled block ended
+
+
+def code(choices: tuple[str, ...], name: str) -> int:
+    """The integer code of option ``name`` among ``choices``."""
+    return choices.index(name)
+
+
+# Codes the laws compare (compile-time constants for numba).
+CAPUTO = code(SURFACES, "caputo")
+DISCRETE, CONTINUOUS = code(EQUIVALENT_FORMS, "discrete"), code(EQUIVALENT_FORMS, "continuous")
+HOLD = code(YAW_MODES, "hold")
+SAT = code(SWITCHING, "sat")
+PD = code(KINDS, "pd")
+SINE = code(REFERENCE_KINDS, "sine")
+OK, STATE, TAU, MUJOCO = (code(STATUS, name) for name in STATUS)
