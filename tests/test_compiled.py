@@ -6,13 +6,13 @@ import pytest
 pytest.importorskip("numba", reason="the compiled loop needs numba")
 
 from auv_mujoco import ConfigError, DivergenceError, simulate  # noqa: E402
-from auv_mujoco.compiled import kernels as K  # noqa: E402
 from auv_mujoco.compiled import unsupported_reason  # noqa: E402
-from auv_mujoco.compiled.loop import vehicle_array  # noqa: E402
 from auv_mujoco.controllers import ControllerGains, HybridController  # noqa: E402
-from auv_mujoco.dynamics import body_acceleration, earth_acceleration_split  # noqa: E402
-from auv_mujoco.engines import make_engine, rk4_step  # noqa: E402
+from auv_mujoco.engines import make_engine  # noqa: E402
 from auv_mujoco.fractional import GLStream  # noqa: E402
+from auv_mujoco.laws import vehicle as plant_laws  # noqa: E402
+from auv_mujoco.laws.records import vehicle  # noqa: E402
+from auv_mujoco.laws.reference import reference_xy  # noqa: E402
 from auv_mujoco.params import AUVParams  # noqa: E402
 from auv_mujoco.reference import CircleReference, SineReference, make_reference  # noqa: E402
 
@@ -99,30 +99,28 @@ def test_a_law_with_another_gl_operator_takes_the_pure_path(monkeypatch):
         simulate("hybrid", duration=0.01, compiled=True)
 
 
-def test_plant_kernels_repeat_the_engine_and_dynamics_exactly():
+def test_compiled_laws_equal_their_interpreted_python_bit_for_bit():
+    """What ``NUMBA_DISABLE_JIT=1`` runs (``py_func``) gives the compiled numbers."""
     rng = np.random.default_rng(0)
-    params = AUVParams().perturbed({"mass": 0.1, "N_rr": -0.2})
-    P = vehicle_array(params)
+    P = vehicle(AUVParams().perturbed({"mass": 0.1, "N_rr": -0.2}))
     k, y = np.empty((4, 6)), np.empty(6)
     for _ in range(200):
         x, f = rng.normal(size=6) * 3, rng.normal(size=3) * 500
-        x_kernel = x.copy()
-        K.rk4_step(P, x_kernel, f[0], f[1], f[2], 1e-3, k, y)
-        assert np.array_equal(x_kernel, rk4_step(params, x, f, 1e-3))
-        assert np.array_equal(K.body_acceleration(P, *x[3:], *f),
-                              body_acceleration(params, x[3:], f))
-        a0, _ = earth_acceleration_split(params, x[:3], x[3:])
-        assert np.array_equal(K.earth_a0(P, x[2], *x[3:]), a0[:2])
+        x_jit, x_py = x.copy(), x.copy()
+        plant_laws.rk4_step(P, x_jit, f[0], f[1], f[2], 1e-3, k, y)
+        plant_laws.rk4_step.py_func(P, x_py, f[0], f[1], f[2], 1e-3, k, y)
+        assert np.array_equal(x_jit, x_py)
+        assert (plant_laws.body_acceleration(P, *x[3:], *f)
+                == plant_laws.body_acceleration.py_func(P, *x[3:], *f))
+        assert plant_laws.earth_a0(P, x[2], *x[3:]) == plant_laws.earth_a0.py_func(P, x[2],
+                                                                                  *x[3:])
 
 
-@pytest.mark.parametrize("reference, kind, values", [
-    (SineReference(), K.REF_SINE, (8.0, 10.0, 0.01)),
-    (CircleReference(), K.REF_CIRCLE, (5.0, 0.05, -5.0, 0.0)),
-])
-def test_reference_kernels_equal_the_references(reference, kind, values):
+@pytest.mark.parametrize("reference", [SineReference(), CircleReference()])
+def test_reference_law_compiled_equals_interpreted(reference):
     for t in np.linspace(0.0, 700.0, 57):
         pos, vel, acc = reference(float(t))
-        got = K.reference_xy(kind, np.array(values), float(t))
+        got = reference_xy.py_func(reference.path, float(t))
         assert got == (pos[0], pos[1], vel[0], vel[1], acc[0], acc[1])
 
 

@@ -117,11 +117,14 @@ def test_compiled_mujoco_agrees_with_the_analytic_engine():
             assert np.max(np.abs(getattr(mj, name) - getattr(an, name))) <= 1e-9, name
 
 
-def test_kernel_cache_key_follows_kernels_py():
-    """numba only watches the defining file; the kernel inlines kernels.py, whose hash is
-    therefore a closure value (part of numba's cache index key)."""
-    cells = mujoco_loop.run_mujoco_steps.py_func.__closure__
-    assert [c.cell_contents for c in cells] == [mujoco_loop._kernels_key()]
+def test_kernel_cache_key_covers_the_laws_and_the_c_api():
+    """numba only watches the defining file; the kernel inlines the laws package and
+    calls capi's intrinsics, so their hash is part of its cache index key."""
+    from auv_mujoco.laws.jit import source_key
+
+    cache = mujoco_loop.run_mujoco_steps._cache
+    assert cache._index_key((), mujoco_loop.run_mujoco_steps.targetctx.codegen())[-1] \
+        == source_key((capi.__file__,))
 
 
 @pytest.mark.slow

@@ -27,7 +27,7 @@ from auv_mujoco.controllers.sliding import _sat, _sign
 from auv_mujoco.reference import CircleReference, SineReference
 
 numba = pytest.importorskip("numba", reason="the compiled kernels need numba")
-from auv_mujoco.compiled import kernels as K  # noqa: E402
+import kernel_api as K  # noqa: E402
 
 P = AUVParams()  # Table 1: m_u = 215, m_v = 265, m_r = 80 (kg, kg, kg m^2)
 REF = SineReference()  # x_d = 8 sin(0.01 t), y_d = 10 sin(0.01 t)

@@ -104,8 +104,8 @@ def test_constant_surge_force_reaches_damping_balance():
 
 # --- hand values and closed forms on both paths: numpy and the numba kernels ---------------
 numba = pytest.importorskip("numba", reason="the compiled kernels need numba")
-from auv_mujoco.compiled import kernels as K  # noqa: E402
-from auv_mujoco.compiled.loop import vehicle_array  # noqa: E402
+import kernel_api as K  # noqa: E402
+from kernel_api import vehicle_array  # noqa: E402
 
 PV = vehicle_array(P)
 UNDAMPED = AUVParams(X_u=0.0, Y_v=0.0, N_r=0.0, X_uu=0.0, Y_vv=0.0, N_rr=0.0)

@@ -209,9 +209,9 @@ def test_window_keeps_exactly_the_last_lags(op):
 # --- the compiled Grünwald–Letnikov kernels -------------------------------------------------
 def _kernels():
     pytest.importorskip("numba", reason="the compiled kernels need numba")
-    from auv_mujoco.compiled import kernels
+    import kernel_api
 
-    return kernels
+    return kernel_api
 
 
 @pytest.mark.parametrize("head", [1, 2, 3, 4, 5, 8])

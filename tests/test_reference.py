@@ -9,7 +9,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.reference import CircleReference, SineReference, make_reference
 
 numba = pytest.importorskip("numba", reason="the compiled kernels need numba")
-from auv_mujoco.compiled import kernels as K  # noqa: E402
+import kernel_api as K  # noqa: E402
 
 
 def _sine_by_hand(t, ax=8.0, ay=10.0, w=0.01):
