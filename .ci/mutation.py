@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Mutation testing of the control laws, the model and their kernels (no dependencies).
+"""Mutation testing of the control laws and the model (no dependencies).
 
 Copies the tracked files (``git ls-files``) into temporary directories, one per job,
 applies ONE mutation at a time to a chosen module there, runs a fast test subset there
@@ -44,7 +44,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODULES = ["auv_mujoco/controllers/*.py", "auv_mujoco/dynamics.py",
                    "auv_mujoco/fractional/*.py", "auv_mujoco/mujoco/hydrodynamics.py",
-                   "auv_mujoco/compiled/kernels.py", "auv_mujoco/mujoco/capi.py"]
+                   "auv_mujoco/laws/*.py", "auv_mujoco/mujoco/capi.py"]
 LAWS = ["tests/test_controllers.py"]
 MODEL = ["tests/test_dynamics.py", "tests/test_reference.py"]
 GL = ["tests/test_fractional.py", "tests/test_fast_gl.py"]
@@ -56,7 +56,8 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/fractional/": GL,
     "auv_mujoco/mujoco/hydrodynamics.py": MUJOCO,
     "auv_mujoco/mujoco/capi.py": MUJOCO,
-    "auv_mujoco/compiled/kernels.py": MODEL + ["tests/test_fractional.py"] + LAWS,
+    "auv_mujoco/laws/hydro.py": MUJOCO,
+    "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
 }
 FALLBACK_TESTS = MODEL + GL + LAWS + MUJOCO
 SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,

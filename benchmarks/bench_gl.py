@@ -8,7 +8,7 @@ Measured in this one run (the load average is printed):
    scaled by ``sum_j |w_j x_{n-j}|``. differint convolves circularly (no zero padding),
    so its interior samples are wrong. Target: ours no slower, and exact at every sample.
 2. Streaming cost per step against the history length n: FastGL driven as the compiled
-   loop drives it (the numba kernel ``gl_push`` for each sample, numpy block updates at
+   loop drives it (the laws ``gl_pending`` / ``gl_push`` for each sample, block updates at
    every multiple of B through ``commit``), amortised over steps [n, 2n) for n = 1e4,
    1e5, 1e6, beside the direct O(n) sum of GLStream at history n. Target: FastGL flat
    within 2x. (Needs numba; the pure ``FastGL.push`` adds ~20 us of Python per step.)
@@ -30,10 +30,11 @@ import time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as bench_closed_loop: one core each
 
 import numpy as np  # noqa: E402
-from numba import njit  # noqa: E402
 
-from auv_mujoco.compiled.kernels import gl_push  # noqa: E402
 from auv_mujoco.fractional import FastGL, gl_weights, grunwald_letnikov  # noqa: E402
+from auv_mujoco.laws.gl import gl_pending, gl_push  # noqa: E402
+from auv_mujoco.laws.jit import kernel  # noqa: E402
+from auv_mujoco.laws.records import GLArrays  # noqa: E402
 
 MU = 1.5
 DT = 1e-3
@@ -77,12 +78,12 @@ def batch_section(n: int, repeat: int) -> None:
           f" {ours_s / theirs_s:.2f}")
 
 
-@njit(cache=True)
+@kernel()
 def _push_block(xs, acc, w, head, scale, n0, n1, data, out):
-    no_cache = np.empty(0)
+    op = GLArrays(xs, acc, w, head, scale)
     for n in range(n0, n1):
-        out[0, n], out[1, n] = gl_push(xs, acc, w, head, scale, n, data[0, n], data[1, n],
-                                       no_cache)
+        px, py = gl_pending(op, n)
+        out[0, n], out[1, n] = gl_push(op, n, data[0, n], data[1, n], px, py)
 
 
 def stream(op: FastGL, x: np.ndarray, stops: list[int]) -> list[float]:

@@ -9,7 +9,8 @@ forces the pure-numpy reference loop and ``compiled=True`` makes an unsupported 
 :class:`~auv_mujoco.DivergenceError`. The fractional operator here is
 :class:`~auv_mujoco.fractional.FastGL` (exact full memory, near-constant cost per step).
 
-Kernels are cached on disk by numba (``__pycache__`` beside ``kernels.py``); the first
+The kernels inline the laws of :mod:`auv_mujoco.laws` (the functions the pure loop
+calls) and are cached on disk by numba under a key covering every law file; the first
 run in a fresh checkout compiles them once (seconds).
 """
 

@@ -41,10 +41,10 @@ def resolve_kind(kind: str) -> str:
 class PassiveForces:
     """Applied terms (``coefficients``, laid out as ``COEF_NAMES``) for one mjData.
 
-    ``kind="compiled"`` (or ``"auto"``) uses the terms compiled into the callback of
-    :mod:`capi` (no Python per stage); ``"python"`` the reference implementation
-    :func:`applied_force`, called per stage (about 3x slower stepping, kept to
-    cross-check the compiled one). ``kind`` holds the resolved choice.
+    ``kind="compiled"`` (or ``"auto"``) uses the callback of :mod:`capi` (no Python per
+    stage); ``"python"`` calls the same law, :func:`applied_force`, from Python per stage
+    (slower stepping, kept to cross-check the compiled one). ``kind`` holds the resolved
+    choice.
     """
 
     def __init__(self, data: mujoco.MjData, ids: VehicleIds, coefficients: np.ndarray,
