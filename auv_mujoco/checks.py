@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from auv_mujoco.errors import ConfigError, DivergenceError, short_repr
+from auv_mujoco.laws.records import limits
+from auv_mujoco.laws.vehicle import state_ok
 from auv_mujoco.scenario import Scenario
 
 __all__ = ["STATE_NAMES", "TAU_NAMES", "check_state", "check_tau"]
@@ -21,10 +23,10 @@ TAU_NAMES = ("tau_X", "tau_Y", "tau_N")
 
 def check_state(scenario: Scenario, n: int, t: float, eta, nu) -> None:
     """Raise :class:`DivergenceError` naming the first non-finite or runaway variable."""
-    x = np.concatenate([eta, nu])
-    lim = (scenario.position_limit,) * 2 + (np.inf,) + (scenario.velocity_limit,) * 3
-    if np.all(np.abs(x) <= lim):
+    x = np.concatenate([eta, nu]).astype(float)
+    if state_ok(x, limits(scenario)):  # the compiled loops' test
         return
+    lim = (scenario.position_limit,) * 2 + (np.inf,) + (scenario.velocity_limit,) * 3
     for name, value, bound in zip(STATE_NAMES, x, lim, strict=True):
         if not np.isfinite(value):
             raise DivergenceError(t, n, name, float(value), "not finite")

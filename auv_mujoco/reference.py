@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 
 from auv_mujoco.laws.records import PathParams, path_params
-from auv_mujoco.laws.reference import reference_xy
+from auv_mujoco.laws.reference import reference_xy, sample_xy
 from auv_mujoco.registry import Registry
 from auv_mujoco.validation import check_finite, check_positive
 
@@ -32,7 +32,12 @@ class Reference:
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """eta_d at every time of ``t``: shape (len(t), 3)."""
-        return np.array([self(float(ti))[0] for ti in np.asarray(t)])
+        if type(self).path is Reference.path:  # a path without a record: call it
+            return np.array([self(float(ti))[0] for ti in np.asarray(t)])
+        t = np.ascontiguousarray(t, dtype=float)
+        out = np.zeros((t.shape[0], 3))
+        sample_xy(self.path, t, out)
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,11 +60,6 @@ class SineReference(Reference):
     def path(self) -> PathParams:
         return path_params("sine", amplitude_x=self.amplitude_x,
                            amplitude_y=self.amplitude_y, omega=self.omega)
-
-    def sample(self, t):
-        t = np.asarray(t, dtype=float)
-        s = np.sin(self.omega * t)
-        return np.stack([self.amplitude_x * s, self.amplitude_y * s, np.zeros_like(t)], axis=1)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -70,10 +70,10 @@ def run_mujoco_steps(n0, n1, t, E, eta, nu, tau, x, mem, nominal, law, path, lim
     n_steps = t.shape[0] - 1
     qpos, qvel, clock = mj.qpos, mj.qvel, mj.clock
     for n in range(n0, n1):
-        psi, w_x, w_y = qpos[io.q_yaw], qvel[io.d_x], qvel[io.d_y]
-        c, s = math.cos(psi), math.sin(psi)  # nu = R2(psi)^T qvel (MujocoEngine.state)
+        psi = qpos[io.q_yaw]  # eta = qpos, nu = R2(psi)^T qvel (MujocoEngine.state)
         x[0], x[1], x[2] = qpos[io.q_x], qpos[io.q_y], psi
-        x[3], x[4], x[5] = c * w_x + s * w_y, -s * w_x + c * w_y, qvel[io.d_yaw]
+        x[3], x[4] = vehicle.to_body(psi, qvel[io.d_x], qvel[io.d_y])
+        x[5] = qvel[io.d_yaw]
         for i in range(3):
             eta[n, i] = x[i]
             nu[n, i] = x[3 + i]

@@ -17,7 +17,6 @@ model), ``model_path`` (an MJCF with the vehicle's named elements; default
 from __future__ import annotations
 
 import contextlib
-import math
 from pathlib import Path
 
 import mujoco
@@ -25,6 +24,7 @@ import numpy as np
 
 from auv_mujoco.engines.base import Engine, register_engine
 from auv_mujoco.errors import ConfigError, DivergenceError
+from auv_mujoco.laws.vehicle import kinematics, to_body
 from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE, HYDRODYNAMICS, FluidHull, configure
 from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
@@ -111,8 +111,7 @@ class MujocoEngine(Engine):
             mujoco.mj_resetData(self.model, self.data)
         eta0 = np.asarray(eta0, dtype=float)
         nu0 = np.asarray(nu0, dtype=float)
-        c, s = math.cos(eta0[2]), math.sin(eta0[2])
-        w = (c * nu0[0] - s * nu0[1], s * nu0[0] + c * nu0[1], nu0[2])
+        w = kinematics(float(eta0[2]), float(nu0[0]), float(nu0[1]), float(nu0[2]))
         for k in range(3):
             self.data.qpos[self._qpos_adr[k]] = eta0[k]
             self.data.qvel[self._dof_adr[k]] = w[k]
@@ -125,10 +124,9 @@ class MujocoEngine(Engine):
         q, w = self._qpos, self._qvel
         ix, iy, iyaw = self._qpos_adr
         dx, dy, dyaw = self._dof_adr
-        psi, w_x, w_y = q.item(iyaw), w.item(dx), w.item(dy)
-        c, s = math.cos(psi), math.sin(psi)
-        return (np.array((q.item(ix), q.item(iy), psi)),
-                np.array((c * w_x + s * w_y, -s * w_x + c * w_y, w.item(dyaw))))
+        psi = q.item(iyaw)
+        u, v = to_body(psi, w.item(dx), w.item(dy))
+        return np.array((q.item(ix), q.item(iy), psi)), np.array((u, v, w.item(dyaw)))
 
     def apply(self, tau, disturbance) -> None:
         """Set ``tau`` on the actuators (data.ctrl) and hold ``E`` for the applied terms."""

@@ -22,7 +22,7 @@ from auv_mujoco.laws.gl import gl_pending, gl_push
 from auv_mujoco.laws.jit import law
 from auv_mujoco.laws.options import CAPUTO, CONTINUOUS, DISCRETE, HOLD, PD, SAT
 from auv_mujoco.laws.reference import reference_xy
-from auv_mujoco.laws.vehicle import earth_a0
+from auv_mujoco.laws.vehicle import earth_a0, to_body
 
 __all__ = ["a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
            "pd_tau", "sign", "sliding_force", "sliding_tau", "surface", "switching_force",
@@ -39,13 +39,6 @@ def sign(z):
 def clip(z, limit):
     """z clipped to [-limit, limit]."""
     return limit if z > limit else (-limit if z < -limit else z)
-
-
-@law
-def to_body(psi, f_x, f_y):
-    """An earth-frame (x, y) vector in the body frame, R2(psi)^T f."""
-    c, s = math.cos(psi), math.sin(psi)
-    return c * f_x + s * f_y, -s * f_x + c * f_y
 
 
 @law

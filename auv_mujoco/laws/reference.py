@@ -7,7 +7,7 @@ import math
 from auv_mujoco.laws.jit import law
 from auv_mujoco.laws.options import SINE
 
-__all__ = ["reference_xy"]
+__all__ = ["reference_xy", "sample_xy"]
 
 
 @law
@@ -21,3 +21,11 @@ def reference_xy(path, t):
     R, w, cx, cy = path.radius, path.omega, path.center_x, path.center_y
     s, c = math.sin(w * t), math.cos(w * t)
     return (cx + R * c, cy + R * s, -R * w * s, R * w * c, -R * w * w * c, -R * w * w * s)
+
+
+@law
+def sample_xy(path, t, out):
+    """Rows ``out[i, :2]`` = (x, y) of eta_d at each time ``t[i]`` (the recorded path)."""
+    for i in range(t.shape[0]):
+        x, y, _, _, _, _ = reference_xy(path, t[i])
+        out[i, 0], out[i, 1] = x, y

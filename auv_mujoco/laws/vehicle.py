@@ -11,7 +11,7 @@ import math
 from auv_mujoco.laws.jit import law
 
 __all__ = ["body_acceleration", "derivative", "earth_a0", "kinematics", "rk4_step",
-           "state_ok"]
+           "state_ok", "to_body"]
 
 
 @law
@@ -19,6 +19,13 @@ def kinematics(psi, u, v, r):
     """eta_dot = R(psi) nu (Eq. 1), earth frame."""
     c, s = math.cos(psi), math.sin(psi)
     return c * u - s * v, s * u + c * v, r
+
+
+@law
+def to_body(psi, f_x, f_y):
+    """An earth-frame (x, y) vector in the body frame, R2(psi)^T f (nu from qvel)."""
+    c, s = math.cos(psi), math.sin(psi)
+    return c * f_x + s * f_y, -s * f_x + c * f_y
 
 
 @law
