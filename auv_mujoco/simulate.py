@@ -102,10 +102,10 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
     E = disturbance_sequence(n_steps, scenario.noise_std, scenario.seed)
 
     loop = _choose_loop(compiled, ctrl if isinstance(controller, str) else None, plant_engine)
-    start = time.perf_counter()
+    clock = _Clock()
     with plant_engine.session():
-        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E)
-    wall = time.perf_counter() - start
+        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start)
+    clock.stop()
 
     metadata = {
         "controller": name, "engine": engine, "engine_info": plant_engine.metadata(),
@@ -116,9 +116,26 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
     run = RunConfig.of(name, engine, scenario, params, gains, e_opts)
     metadata["run"] = _json_run(run)
     metadata["config_hash"] = run.run_key()
-    metadata.update(seed=scenario.seed, versions=versions(), wall_s=wall, n_steps=n_steps,
-                    compiled=loop is run_compiled)
+    metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
+                    compile_s=clock.warm_up_s, n_steps=n_steps, compiled=loop is run_compiled)
     return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata)
+
+
+class _Clock:
+    """A run's timing: ``warm_up_s`` [s] from entering the loop to its first step (the
+    compiled kernels' compilation or cache load), ``run_s`` [s] the steps themselves
+    (``metadata["wall_s"]``), so identical runs report the same cost."""
+
+    def __init__(self):
+        self._entered = self._started = time.perf_counter()
+        self.warm_up_s = self.run_s = 0.0
+
+    def start(self) -> None:
+        self._started = time.perf_counter()
+        self.warm_up_s = self._started - self._entered
+
+    def stop(self) -> None:
+        self.run_s = time.perf_counter() - self._started
 
 
 def _json_run(run: RunConfig) -> dict:
@@ -139,8 +156,9 @@ def _choose_loop(compiled, ctrl, plant_engine):
     return _run_loop if compiled is False or reason is not None else run_compiled
 
 
-def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
-    """The loop proper: measure, control, record, step (zero-order hold of tau and E)."""
+def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
+    """The loop proper: measure, control, record, step (zero-order hold of tau and E);
+    ``ready()`` before the first step."""
     n_steps, dt = scenario.n_steps, scenario.dt
     t = np.arange(n_steps + 1) * dt
     eta = np.empty((n_steps + 1, 3))
@@ -149,6 +167,8 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
     if hasattr(ctrl, "reset"):
         ctrl.reset()
     plant_engine.reset(np.asarray(scenario.eta0), np.asarray(scenario.nu0))
+    if ready is not None:
+        ready()
     for n in range(n_steps + 1):
         eta_n, nu_n = plant_engine.state()
         check_state(scenario, n, t[n], eta_n, nu_n)

@@ -129,3 +129,34 @@ def test_reference_law_compiled_equals_interpreted(reference):
 def test_compiled_equals_pure_over_the_paper_default_run(controller):
     fast, pure = _pair(controller, duration=100.0)
     _assert_agree(fast, pure)
+
+
+def test_a_runs_timing_leaves_the_kernel_warm_up_out(monkeypatch):
+    """The kernel is called once over no step (compiling it or loading it from numba's
+    cache) before the clock starts; wall_s times the steps, compile_s the warm-up."""
+    from auv_mujoco.compiled import loop
+
+    calls, events = [], []
+    kernel = loop.run_steps
+
+    def counting(n0, n1, *args):
+        calls.append((n0, n1))
+        return kernel(n0, n1, *args)
+
+    monkeypatch.setattr(loop, "run_steps", counting)
+    meta = simulate("hybrid", duration=0.5).metadata
+    assert calls[0] == (0, 0) and all(b > a for a, b in calls[1:])
+    assert meta["compile_s"] >= 0.0 and meta["wall_s"] > 0.0
+    from auv_mujoco import Scenario
+    from auv_mujoco.controllers import make_controller
+    from auv_mujoco.params import AUVParams
+    from auv_mujoco.reference import make_reference
+
+    scenario = Scenario(duration=0.1)
+    params = AUVParams()
+    ctrl = make_controller("pd", params, ControllerGains(), make_reference("paper"),
+                           scenario.dt, capacity=scenario.n_steps + 2)
+    calls.clear()
+    loop.run_loop(ctrl, make_engine("analytic", params, scenario.dt), scenario,
+                  np.zeros((scenario.n_steps, 3)), ready=lambda: events.append(len(calls)))
+    assert events == [1]  # ready() after the warm-up call, before any step

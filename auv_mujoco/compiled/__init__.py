@@ -21,7 +21,9 @@ from auv_mujoco.compiled.registry import available, loop_module, unsupported_rea
 __all__ = ["available", "run_compiled", "unsupported_reason"]
 
 
-def run_compiled(ctrl, plant_engine, scenario, E):
-    """The closed loop of ``simulate._run_loop`` in compiled code: ``(t, eta, nu, tau)``."""
+def run_compiled(ctrl, plant_engine, scenario, E, ready=None):
+    """The closed loop of ``simulate._run_loop`` in compiled code: ``(t, eta, nu, tau)``.
+    ``ready()`` is called once the kernel is compiled or loaded from numba's cache, just
+    before the first step (so a run's timing leaves the warm-up out)."""
     loop = importlib.import_module(loop_module(plant_engine))  # imports numba when used
-    return loop.run_loop(ctrl, plant_engine, scenario, E)
+    return loop.run_loop(ctrl, plant_engine, scenario, E, ready)

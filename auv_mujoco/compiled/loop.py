@@ -85,8 +85,9 @@ def raise_failed_check(status, n, scenario, t, eta, nu, tau):
     raise RuntimeError(f"compiled loop flagged step {n} but the pure check passed")
 
 
-def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
-    """``simulate._run_loop`` for a compiled law on the analytic engine."""
+def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
+    """``simulate._run_loop`` for a compiled law on the analytic engine; ``ready()`` once
+    the kernel is compiled (a call over no step), before the first step."""
     n_steps = scenario.n_steps
     t = np.arange(n_steps + 1) * scenario.dt
     eta, nu, tau = (np.empty((n_steps + 1, 3)) for _ in range(3))
@@ -101,6 +102,9 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
         if status != options.OK:
             raise_failed_check(status, bad, scenario, t, eta, nu, tau)
 
+    run_block(0, 0)  # compile (or load from the cache) before the clock starts
+    if ready is not None:
+        ready()
     run_blocks(n_steps, s.block, s.gls, run_block)
     return t, eta, nu, tau
 

@@ -112,7 +112,7 @@ def _check_block(engine, clock, stepped: bool) -> None:
                            f"{float(clock[CLOCK_NOW])!r}: mjData was reset without a warning")
 
 
-def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
+def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
     """``simulate._run_loop`` for a compiled law on the MuJoCo engine."""
     n_steps = scenario.n_steps
     t = np.arange(n_steps + 1) * scenario.dt
@@ -139,5 +139,8 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray):
         _check_block(plant_engine, clock, min(stop, n_steps) > n)
 
     with plant_engine.session():
+        run_block(0, 0)  # compile (or load from the cache) before the clock starts
+        if ready is not None:
+            ready()
         run_blocks(n_steps, s.block, s.gls, run_block)
     return t, eta, nu, tau
