@@ -22,6 +22,8 @@ from auv_mujoco.sweep import (
     write_summary,
 )
 from auv_mujoco.sweep.cli import main
+from auv_mujoco.sweep.figures import FIGURES, rising_with_noise
+from auv_mujoco.sweep.summary import NOTES_FILE, notes
 
 # 1 s at dt = 10 ms: ~50 ms a run, enough for the metrics to be real numbers.
 FAST = {"duration": 1.0, "dt": 1e-2}
@@ -266,6 +268,42 @@ def test_summary_tables_and_figures(tmp_path):
     pngs = [p for p in paths if p.suffix == ".png"]
     assert len(pngs) == 4
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    text = (tmp_path / NOTES_FILE).read_text()
+    assert tmp_path / NOTES_FILE in paths and text.startswith("# Sweep notes")
+    assert f"<= {tolerance:g} m over the metric window t >= " in text
+
+
+def _row(controller, sigma, err, *, switching=None, growing=True, seed=0):
+    row = {"controller": controller, "noise_level": sigma, "noise_std": sigma, "seed": seed,
+           "outcome": "ok", "max_abs_e": err, "success": err <= 0.1, "t_from": 10.0,
+           "duration": 20.0, "final_e_x": err if growing else err / 2, "final_e_y": 0.0}
+    if switching is not None:
+        row["gain_switching"] = switching
+    return row
+
+
+def test_notes_explain_success_rising_with_noise():
+    rows = [_row("fsmc", 0.1, e, seed=i) for i, e in enumerate((0.175, 0.178))]
+    rows += [_row("fsmc", 100.0, e, growing=False, seed=i) for i, e in enumerate((0.01, 0.02))]
+    rows += [_row("hybrid", s, 0.001) for s in (0.1, 100.0)]
+    text = "\n".join(notes(rows, 0.1))
+    assert "- fsmc: 0/2 at 0.1 N (0.176 m), 2/2 at 100 N (0.015 m)" in text
+    assert "- hybrid: 1/1 at 0.1 N (0.001 m), 1/1 at 100 N (0.001 m)" in text
+    assert "Success rises with sigma for fsmc: 0/2 at 0.1 N" in text
+    assert "0.175-0.178 m for every seed, and in 2 of 2 runs the largest error" in text
+    assert "(dither)" in text and "--gain switching=sign,sat" in text
+    assert "for hybrid" not in text
+    # with the boundary-layer variant in the sweep, its numbers are quoted instead
+    both = [_row("fsmc", s, e, switching="sign") for s, e in ((0.1, 0.17), (100.0, 0.02))]
+    both += [_row("fsmc", s, 0.017, switching="sat") for s in (0.1, 100.0)]
+    text = "\n".join(notes(both, 0.1))
+    assert "Success rises with sigma for fsmc switching=sign" in text
+    assert ("The same law with a boundary layer (switching=sat) in this sweep: "
+            "1/1 at 0.1 N (0.017 m), 1/1 at 100 N (0.017 m).") in text
+    assert rising_with_noise(rows) == ["fsmc"]
+    fig = FIGURES["success_vs_noise"](rows, 0.1)
+    assert "Success rises with sigma for fsmc" in fig.axes[0].get_xlabel()
+    assert "t >= 10 s" in fig.axes[0].get_title()
 
 
 def test_cli_runs_resumes_and_reads_toml(tmp_path, capsys):

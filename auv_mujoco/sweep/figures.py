@@ -4,7 +4,9 @@
   one box per controller (runs that did not diverge), with the success tolerance.
 - ``chattering_distribution.png``: control total variation ``tv_tau_X + tv_tau_Y``
   [N/s] and the share of control power above 5 Hz, one box per controller.
-- ``success_vs_noise.png``: success rate versus disturbance sigma [N], per controller.
+- ``success_vs_noise.png``: success rate versus disturbance sigma [N], per controller, with
+  the metric window in the title and a footnote where success rises with sigma (see
+  ``notes.md`` of :func:`auv_mujoco.sweep.summary.write_summary`).
 - ``success_vs_param_error.png``: success rate versus the largest relative parameter
   error ``max_i |delta_i|`` of the plant (Eq. 8), per controller.
 
@@ -22,7 +24,7 @@ import numpy as np
 from auv_mujoco.io import atomic_path
 from auv_mujoco.metrics import HF_CUTOFF_HZ
 
-__all__ = ["FIGURES", "write_figures"]
+__all__ = ["FIGURES", "rising_with_noise", "write_figures"]
 
 FIG_SIZE = (6.4, 4.0)
 DPI = 110
@@ -91,9 +93,31 @@ def _success_curve(rows, column: str, xlabel: str, log_x: bool):
     return fig
 
 
+def rising_with_noise(rows) -> list[str]:
+    """Controllers whose success rate at the largest sigma exceeds that at the smallest."""
+    out = []
+    for name in sorted({r["controller"] for r in rows}):
+        mine = [r for r in rows if r["controller"] == name]
+        levels = sorted({r["noise_level"] for r in mine})
+        rate = {lv: np.mean([r["success"] for r in mine if r["noise_level"] == lv])
+                for lv in levels}
+        if len(levels) > 1 and rate[levels[-1]] > rate[levels[0]]:
+            out.append(name)
+    return out
+
+
 def success_vs_noise(rows, tolerance: float):
     fig = _success_curve(rows, "noise_level", "disturbance sigma [N]", log_x=True)
-    fig.axes[0].set_title(f"Success (max |e| <= {tolerance:g} m, no divergence)")
+    t_from = ", ".join(f"{t:g}" for t in sorted({r["t_from"] for r in rows}))
+    fig.axes[0].set_title(f"Success (max |e| <= {tolerance:g} m for t >= {t_from} s, "
+                          "no divergence)")
+    rising = rising_with_noise(rows)
+    if rising:
+        ax = fig.axes[0]
+        ax.set_xlabel(ax.get_xlabel() + f"\nSuccess rises with sigma for {', '.join(rising)}: "
+                      "at small sigma the error drifts (sign(s) switching, no\nlow-frequency "
+                      "restoring term) and noise dithers the switching; see notes.md.",
+                      fontsize=8)
     return fig
 
 

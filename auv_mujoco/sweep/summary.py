@@ -35,12 +35,13 @@ from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.sweep.figures import write_figures
 from auv_mujoco.sweep.worker import METRIC_NAMES
 
-__all__ = ["MAX_LEVELS", "aggregate", "levels", "summary_rows", "write_summary",
-           "write_table"]
+__all__ = ["MAX_LEVELS", "NOTES_FILE", "aggregate", "levels", "notes", "summary_rows",
+           "variant", "write_summary", "write_table"]
 
 ROW_METRICS = ("max_abs_e", *METRIC_NAMES, "wall_s")
 MAX_LEVELS = 12
 LEVELS = {"noise_std": "noise_level", "perturb_size": "perturb_level"}
+NOTES_FILE = "notes.md"
 
 
 def levels(values, max_levels: int = MAX_LEVELS) -> list[float]:
@@ -127,13 +128,108 @@ def write_table(rows: list[dict], stem) -> list:
     return paths
 
 
+def variant(row: dict) -> str:
+    """The controller and the gains the sweep varies, e.g. ``fsmc switching=sat``."""
+    gains = sorted(k for k in row if k.startswith("gain_"))
+    return " ".join([row["controller"], *(f"{k[5:]}={row[k]}" for k in gains)])
+
+
+def _by_level(rows: list[dict]) -> dict[float, list[dict]]:
+    out: dict[float, list[dict]] = defaultdict(list)
+    for r in rows:
+        out[r["noise_level"]].append(r)
+    return dict(sorted(out.items()))
+
+
+def _median_error(rows: list[dict]) -> float:
+    errors = [r["max_abs_e"] for r in rows if r["outcome"] == "ok"]
+    return statistics.median(errors) if errors else math.nan
+
+
+def _level_text(level: float, rows: list[dict]) -> str:
+    return (f"{sum(r['success'] for r in rows)}/{len(rows)} at {level:g} N "
+            f"({_median_error(rows):.3g} m)")
+
+
+def _growing(rows: list[dict]) -> int:
+    """Runs whose largest error in the window is the final one (still growing)."""
+    n = 0
+    for r in rows:
+        final = max(abs(r["final_e_x"]), abs(r["final_e_y"]))
+        n += r["outcome"] == "ok" and math.isclose(final, r["max_abs_e"], rel_tol=1e-9)
+    return n
+
+
+def _dither(name: str, mine: list[dict], groups: dict[str, list[dict]]) -> list[str]:
+    levels_ = _by_level(mine)
+    low, high = next(iter(levels_)), next(reversed(levels_))
+    low_rows = levels_[low]
+    errors = [r["max_abs_e"] for r in low_rows if r["outcome"] == "ok"]
+    lines = [f"Success rises with sigma for {name}: "
+             f"{_level_text(low, low_rows)} against {_level_text(high, levels_[high])}."]
+    if not name.startswith("fsmc") or "switching=sat" in name or not errors:
+        lines.append("A larger disturbance does not make a law better: look at its error at "
+                     "small sigma (drift, or a limit cycle that the disturbance breaks up).")
+        return lines
+    lines.append(
+        f"At {low:g} N the error is not the disturbance's: it is "
+        f"{min(errors):.3g}-{max(errors):.3g} m for every seed, and in "
+        f"{_growing(low_rows)} of {len(low_rows)} runs the largest error of the window is "
+        "the last one (still growing). FSMC's surface e_dot + alpha D^1.5 e has no "
+        "restoring term at low frequency, so the small steady bias of the per-step sign(s) "
+        "switching drifts the error out of the tolerance; a large disturbance randomises "
+        "the switching (dither), the bias averages out and the error stays at the level "
+        "of the same law without switching.")
+    sat = groups.get(name.replace("switching=sign", "switching=sat"))
+    if sat and sat is not mine:
+        lines.append("The same law with a boundary layer (switching=sat) in this sweep: "
+                     + ", ".join(_level_text(lv, rs) for lv, rs in _by_level(sat).items())
+                     + ".")
+    else:
+        lines.append("To check: rerun with --gain switching=sign,sat (a boundary layer "
+                     "removes the switching, and with it the drift at small sigma).")
+    return lines
+
+
+def notes(rows: list[dict], tolerance: float) -> list[str]:
+    """What the success rates say, as Markdown lines (``notes.md``): the success rule and
+    window, success per disturbance level for each controller and varied gain, and why
+    success rises with sigma where it does."""
+    if not rows:
+        return []
+    t_from = ", ".join(f"{t:g}" for t in sorted({r["t_from"] for r in rows}))
+    duration = ", ".join(f"{d:g}" for d in sorted({r["duration"] for r in rows}))
+    lines = ["# Sweep notes", "",
+             f"A run succeeds when it does not diverge and max(|e_x|, |e_y|) <= {tolerance:g} m "
+             f"over the metric window t >= {t_from} s of a {duration} s run.", "",
+             "Success by disturbance sigma (successes/runs at sigma, median "
+             "max(|e_x|, |e_y|) in the window of the runs that did not diverge):", ""]
+    groups: dict[str, list[dict]] = defaultdict(list)
+    for r in rows:
+        groups[variant(r)].append(r)
+    groups = dict(sorted(groups.items()))
+    for name, mine in groups.items():
+        lines.append(f"- {name}: " + ", ".join(_level_text(lv, rs)
+                                               for lv, rs in _by_level(mine).items()))
+    for name, mine in groups.items():
+        rates = [sum(r["success"] for r in rs) / len(rs) for rs in _by_level(mine).values()]
+        if len(rates) > 1 and rates[-1] > rates[0]:
+            lines += ["", *_dither(name, mine, groups)]
+    return lines
+
+
 def write_summary(records: list[dict], out, tolerance: float, *,
                   figures: bool = True) -> list[Path]:
     """Write ``summary``, ``success_by_noise`` and ``success_by_param_error`` tables
-    (CSV and Parquet) into ``out`` and, if ``figures``, the PNGs into ``out/figures``."""
+    (CSV and Parquet) and ``notes.md`` (:func:`notes`) into ``out`` and, if
+    ``figures``, the PNGs into ``out/figures``."""
     out = Path(out)
     rows = summary_rows(records, tolerance)
     paths = write_table(rows, out / "summary")
+    note_path = out / NOTES_FILE
+    with atomic_path(note_path) as tmp:
+        Path(tmp).write_text("\n".join(notes(rows, tolerance)) + "\n", encoding="utf-8")
+    paths.append(note_path)
     paths += write_table(aggregate(rows, ("controller", "noise_level")),
                          out / "success_by_noise")
     paths += write_table(aggregate(rows, ("controller", "perturb_level")),
@@ -141,3 +237,4 @@ def write_summary(records: list[dict], out, tolerance: float, *,
     if figures:
         paths += write_figures(rows, out / "figures", tolerance)
     return paths
+
