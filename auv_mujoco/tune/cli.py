@@ -5,12 +5,13 @@ measures three objectives, all minimised: tracking (RMS |e| after the transient 
 chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
 Optuna storage (a SQLite file in --out by default; journal:PATH is a faster local journal
 file): --trials is the study's total, so rerunning the same command continues a stopped
-or killed study to exactly that many finished trials, recomputing nothing. --workers processes share the storage; several
-machines can run the same command against one server database (--storage
-postgresql://..., each machine with its own --seed). At the end OUT holds the Pareto
-set (pareto.csv, pareto.parquet), every trial (trials.csv, trials.parquet), figures/,
-report.md and report.html (section "Which gains?": the verdict on the paper's gains and
-the best chattering-free hybrid re-run on MuJoCo) and summary.json.
+or killed study to exactly that many finished trials, recomputing nothing. --workers
+processes share the storage; several machines can run the same command against one
+server database (--storage postgresql://..., each machine with its own --seed). At the
+end OUT holds the Pareto set (pareto.csv, pareto.parquet), every trial (trials.csv,
+trials.parquet), figures/, report.md and report.html (section "Which gains?": the
+verdict on the paper's gains and the best chattering-free hybrid re-run on MuJoCo) and
+summary.json.
 
 Examples::
 

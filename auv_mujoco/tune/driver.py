@@ -158,14 +158,17 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
 
 class StudyRun:
     """What :func:`run_study` did: trials ``run`` now, ``sim_s`` summed over workers,
-    ``wall_s``, ``workers``."""
+    ``worker_s`` (the workers' own time, from their study loaded to their last trial:
+    no process start-up), ``wall_s``, ``workers``."""
 
     def __init__(self, workers: int):
         self.workers, self.run, self.sim_s, self.wall_s, self.rounds = workers, 0, 0.0, 0.0, 0
+        self.worker_s = 0.0
 
     def add(self, stats: dict) -> None:
         self.run += stats["trials"]
         self.sim_s += stats["sim_s"]
+        self.worker_s += stats["wall_s"]
 
     @property
     def sim_share(self) -> float:
