@@ -55,8 +55,9 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/dynamics.py": MODEL + LAWS,
     "auv_mujoco/fractional/": GL,
     "auv_mujoco/mujoco/hydrodynamics.py": MUJOCO,
-    "auv_mujoco/mujoco/capi.py": MUJOCO,
+    "auv_mujoco/mujoco/capi.py": MUJOCO + ["tests/test_concurrency.py"],
     "auv_mujoco/laws/hydro.py": MUJOCO,
+    "auv_mujoco/laws/jit.py": ["tests/test_laws.py"],
     "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
 }
 FALLBACK_TESTS = MODEL + GL + LAWS + MUJOCO

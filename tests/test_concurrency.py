@@ -133,3 +133,21 @@ def test_dask_worker_with_three_threads_matches_the_local_pool(tmp_path):
                 for r in records}
 
     assert metrics(local.records) == metrics(dask.records)
+
+
+def test_the_vehicle_table_holds_capacity_vehicles_and_refuses_one_more():
+    """Every row can be claimed at once (the table is sized for CAPACITY vehicles); one
+    more is a clear error, and every row is free again afterwards."""
+    import contextlib
+
+    owner = object()
+    with contextlib.ExitStack() as stack:
+        for k in range(capi.CAPACITY):  # fake addresses: no mjData ever has them
+            stack.enter_context(capi.passive_hook(8 * (k + 1), owner, (0,) * 8))
+        assert capi.active_vehicles() == capi.CAPACITY
+        with pytest.raises(RuntimeError, match=f"more than {capi.CAPACITY} MuJoCo vehicles"):
+            stack.enter_context(capi.passive_hook(8 * (capi.CAPACITY + 1), owner, (0,) * 8))
+        with pytest.raises(RuntimeError, match="already stepping"):
+            stack.enter_context(capi.passive_hook(8, owner, (0,) * 8))
+    assert capi.active_vehicles() == 0 and mujoco.get_mjcb_passive() is None
+    assert capi.TABLE[0] == 0
