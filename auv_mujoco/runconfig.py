@@ -19,10 +19,17 @@ exactly when they are the same run measured the same way.
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
+from auv_mujoco.controllers import ControllerGains
+from auv_mujoco.engines import ENGINES
+from auv_mujoco.errors import ConfigError
+from auv_mujoco.params import AUVParams
+from auv_mujoco.scenario import Scenario
+from auv_mujoco.validation import check_path, closest_name
 from auv_mujoco.versions import config_hash
 
-__all__ = ["SCHEMA", "RunConfig", "freeze", "pairs"]
+__all__ = ["SCHEMA", "RunConfig", "RunParts", "freeze", "pairs", "resolve", "split_options"]
 
 SCHEMA = 1  # bump when the meaning of a stored record changes: it enters every key
 
@@ -91,15 +98,26 @@ class RunConfig:
         return config_hash({"run": config})
 
     @classmethod
+    def from_options(cls, controller: str, engine: str = "analytic", **kwargs) -> RunConfig:
+        """The configuration :func:`auv_mujoco.simulate` would run for the same
+        arguments (checked the same way, before anything runs)."""
+        return cls.of(controller, engine, *resolve(engine, **kwargs))
+
+    def with_options(self, **kwargs) -> RunConfig:
+        """This run with some keywords of :func:`auv_mujoco.simulate` changed
+        (``controller`` and ``engine`` included)."""
+        controller = kwargs.pop("controller", self.controller)
+        engine = kwargs.pop("engine", self.engine)
+        changed = RunConfig.from_options(controller, engine,
+                                         **{**self.simulate_kwargs(), **kwargs})
+        return dataclasses.replace(changed, t_from=self.t_from)
+
+    @classmethod
     def of(cls, controller: str, engine: str, scenario, params, gains,
            engine_options: dict | None = None, t_from: float = 0.0) -> RunConfig:
         """The canonical configuration of a run built from its objects (a
         :class:`~auv_mujoco.scenario.Scenario`, :class:`~auv_mujoco.params.AUVParams`
         and :class:`~auv_mujoco.controllers.ControllerGains`): only non-default values."""
-        from auv_mujoco.controllers import ControllerGains
-        from auv_mujoco.params import AUVParams
-        from auv_mujoco.scenario import Scenario
-
         top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
         return cls(controller=controller, engine=engine, duration=scenario.duration,
                    dt=scenario.dt, seed=scenario.seed, noise_std=scenario.noise_std,
@@ -117,9 +135,6 @@ class RunConfig:
 
     def simulate_kwargs(self) -> dict:
         """Keyword arguments of :func:`auv_mujoco.simulate` for this run."""
-        from auv_mujoco.controllers import ControllerGains
-        from auv_mujoco.params import AUVParams
-
         kwargs = {"duration": self.duration, "dt": self.dt, "seed": self.seed,
                   "noise_std": self.noise_std, "params": AUVParams(**dict(self.vehicle)),
                   "gains": ControllerGains(**dict(self.gains)),
@@ -127,6 +142,68 @@ class RunConfig:
         kwargs.update(dict(self.scenario))
         kwargs.update(dict(self.engine_options))
         return kwargs
+
+
+def split_options(options: dict) -> tuple[dict, dict, dict]:
+    """Route keyword options to (gains, scenario, engine) by field name."""
+    gains, scenario, engine = {}, {}, {}
+    g_names, s_names = set(ControllerGains.field_names()), set(Scenario.field_names())
+    for key, value in options.items():
+        (gains if key in g_names else scenario if key in s_names else engine)[key] = value
+    return gains, scenario, engine
+
+
+def _unknown_option(key: str, engine: str, known, engine_options) -> str:
+    """What an unknown keyword should have been: the closest name, or the engine that
+    has such an option."""
+    owners = [name for name in ENGINES if key in ENGINES.lookup(name).options]
+    if owners:
+        return f"an option of engine {owners[0]!r}, not of {engine!r}"
+    text = (f"a ControllerGains field, a Scenario field or an option of engine {engine!r} "
+            f"({', '.join(engine_options) or 'none'})")
+    close = closest_name(key, (*known, *engine_options))
+    return text + (f"; did you mean {close!r}?" if close else "")
+
+
+def _check_arguments(engine, params, gains, options: dict) -> None:
+    """Types a run needs before anything is built (values: the dataclasses)."""
+    if not isinstance(engine, str):
+        raise ConfigError("engine", engine, "one of " + ", ".join(map(repr, ENGINES)))
+    if params is not None and not isinstance(params, AUVParams):
+        raise ConfigError("params", params, "None or an AUVParams, e.g. AUVParams(mass=200.0)")
+    if gains is not None and not isinstance(gains, ControllerGains):
+        raise ConfigError("gains", gains,
+                          "None or a ControllerGains, e.g. ControllerGains(alpha=5.0)")
+    known = (*ControllerGains.field_names(), *Scenario.field_names())
+    engine_options = ENGINES.lookup(engine).options
+    for key, value in options.items():
+        if key not in known and key not in engine_options:
+            raise ConfigError(key, value, _unknown_option(key, engine, known, engine_options))
+        if key.endswith("_path") and value is not None:
+            check_path(key, value)
+
+
+class RunParts(NamedTuple):
+    """A run's validated objects: what :func:`auv_mujoco.simulate` builds the loop from."""
+
+    scenario: Scenario
+    params: AUVParams
+    gains: ControllerGains
+    engine_options: dict
+
+
+def resolve(engine: str = "analytic", *, duration: float = 100.0, dt: float = 1e-3,
+            seed: int = 0, noise_std: float = 0.1, params: AUVParams | None = None,
+            gains: ControllerGains | None = None, **options) -> RunParts:
+    """Check and group :func:`auv_mujoco.simulate`'s keywords (everything but the
+    controller): each option is a ControllerGains field, a Scenario field or an option
+    of ``engine``, else a ConfigError naming it with the closest valid name."""
+    _check_arguments(engine, params, gains, options)
+    g_opts, s_opts, e_opts = split_options(options)
+    scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
+    params = AUVParams() if params is None else params
+    gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
+    return RunParts(scenario, params, gains, e_opts)
 
 
 def _overrides(value, default) -> dict:

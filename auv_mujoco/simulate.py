@@ -11,67 +11,30 @@ import numpy as np
 from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
-from auv_mujoco.engines import ENGINES, make_engine
+from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
-from auv_mujoco.runconfig import RunConfig
+from auv_mujoco.runconfig import RunConfig, resolve, split_options
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.validation import check_path, closest_name
 from auv_mujoco.versions import versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
 
-def split_options(options: dict) -> tuple[dict, dict, dict]:
-    """Route keyword options to (gains, scenario, engine) by field name."""
-    gains, scenario, engine = {}, {}, {}
-    g_names, s_names = set(ControllerGains.field_names()), set(Scenario.field_names())
-    for key, value in options.items():
-        (gains if key in g_names else scenario if key in s_names else engine)[key] = value
-    return gains, scenario, engine
 
-
-def _unknown_option(key: str, engine: str, known, engine_options) -> str:
-    """What an unknown keyword should have been: the closest name, or the engine that
-    has such an option."""
-    owners = [name for name in ENGINES if key in ENGINES.lookup(name).options]
-    if owners:
-        return f"an option of engine {owners[0]!r}, not of {engine!r}"
-    text = (f"a ControllerGains field, a Scenario field or an option of engine {engine!r} "
-            f"({', '.join(engine_options) or 'none'})")
-    close = closest_name(key, (*known, *engine_options))
-    return text + (f"; did you mean {close!r}?" if close else "")
-
-
-def _check_arguments(engine, params, gains, options: dict) -> None:
-    """Types :func:`simulate` needs before anything is built (values: the dataclasses)."""
-    if not isinstance(engine, str):
-        raise ConfigError("engine", engine, "one of " + ", ".join(map(repr, ENGINES)))
-    if params is not None and not isinstance(params, AUVParams):
-        raise ConfigError("params", params, "None or an AUVParams, e.g. AUVParams(mass=200.0)")
-    if gains is not None and not isinstance(gains, ControllerGains):
-        raise ConfigError("gains", gains,
-                          "None or a ControllerGains, e.g. ControllerGains(alpha=5.0)")
-    known = (*ControllerGains.field_names(), *Scenario.field_names())
-    engine_options = ENGINES.lookup(engine).options
-    for key, value in options.items():
-        if key not in known and key not in engine_options:
-            raise ConfigError(key, value, _unknown_option(key, engine, known, engine_options))
-        if key.endswith("_path") and value is not None:
-            check_path(key, value)
-
-
-def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
+def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "analytic", *,
              duration: float = 100.0, dt: float = 1e-3, seed: int = 0,
              noise_std: float = 0.1, params: AUVParams | None = None,
              gains: ControllerGains | None = None, compiled: bool | None = None,
              **options) -> Result:
     """Run one closed loop and return its :class:`Result`.
 
-    ``controller`` is a registered name (``"fsmc"``, ``"hybrid"``, ``"pd"``) or any
-    callable ``(t, eta, nu) -> tau``. ``engine`` is ``"analytic"`` or ``"mujoco"``.
+    ``controller`` is a registered name (``"fsmc"``, ``"hybrid"``, ``"pd"``), any
+    callable ``(t, eta, nu) -> tau``, or a :class:`~auv_mujoco.runconfig.RunConfig`
+    (alone: ``simulate(config)`` runs the run it describes). ``engine`` is
+    ``"analytic"`` or ``"mujoco"``.
     ``params`` are the nominal vehicle the controller knows; the plant uses them
     scaled by ``plant_perturbation``. Other keyword ``options`` are routed by name:
     :class:`ControllerGains` fields (``equivalent="paper"``...), :class:`Scenario`
@@ -80,11 +43,12 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
     :mod:`auv_mujoco.compiled` when it supports the case), True (required) or False
     (the pure-numpy reference loop).
     """
-    _check_arguments(engine, params, gains, options)
-    g_opts, s_opts, e_opts = split_options(options)
-    scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
-    params = AUVParams() if params is None else params
-    gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
+    if isinstance(controller, RunConfig):
+        return _simulate_config(controller, engine, compiled, duration, dt, seed, noise_std,
+                                params, gains, options)
+    scenario, params, gains, e_opts = resolve(engine, duration=duration, dt=dt, seed=seed,
+                                              noise_std=noise_std, params=params, gains=gains,
+                                              **options)
     plant = params.perturbed(dict(scenario.plant_perturbation))
     reference = make_reference(scenario.reference)
     n_steps = scenario.n_steps
@@ -119,6 +83,17 @@ def simulate(controller: str | Callable = "hybrid", engine: str = "analytic", *,
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
                     compile_s=clock.warm_up_s, n_steps=n_steps, compiled=loop is run_compiled)
     return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata)
+
+
+def _simulate_config(config: RunConfig, engine, compiled, *given) -> Result:
+    """``simulate(config)``: the run a :class:`RunConfig` describes (nothing else may be
+    given beside it but ``compiled``)."""
+    defaults = ("analytic", 100.0, 1e-3, 0, 0.1, None, None, {})
+    if (engine, *given) != defaults:
+        raise ConfigError("simulate", "a RunConfig and other arguments",
+                          "a RunConfig alone (change it with RunConfig.with_options)")
+    return simulate(config.controller, config.engine, compiled=compiled,
+                    **config.simulate_kwargs())
 
 
 class _Clock:

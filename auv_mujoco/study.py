@@ -21,6 +21,7 @@ from pathlib import Path
 from auv_mujoco.io import write_json
 from auv_mujoco.metrics import steady_metrics
 from auv_mujoco.result import Result
+from auv_mujoco.runconfig import RunConfig
 
 __all__ = ["ROLES", "STEADY_FILE", "RunSpec", "Study", "engine_label", "save_run"]
 
@@ -65,6 +66,13 @@ class RunSpec:
         suffix = {"paper": "", "noise-free": "-sigma0", "noise": f"-sigma{self.noise_std:g}",
                   "boundary-layer": "-sat"}[self.role]
         return base + suffix
+
+    def config(self, base: RunConfig) -> RunConfig:
+        """This run: the study's ``base`` configuration (scenario, vehicle, gains from
+        the command line or a TOML file) with this run's controller, engine, sigma and
+        options; checked as :func:`auv_mujoco.simulate` checks its arguments."""
+        return base.with_options(controller=self.controller, engine=self.engine,
+                                 noise_std=self.noise_std, **dict(self.options))
 
     def as_dict(self) -> dict:
         d = dataclasses.asdict(self)

@@ -180,11 +180,12 @@ def test_prepare_checks_video_options_with_one_line(tmp_path_factory, argv, pair
     if status == 0:
         assert not text and len(jobs) == 1 and jobs[0].render is not None
         job = jobs[0]
-        n_steps = Scenario(duration=job.sim_kwargs["duration"], dt=job.sim_kwargs["dt"]).n_steps
+        run = job.configs[0]
+        n_steps = Scenario(duration=run.duration, dt=run.dt).n_steps
         panes = 2 if pair else 1
         assert job.render.width * panes <= 16384 and job.render.height <= 16384
         assert job.render.width * panes * job.render.height <= 139264 * 256
-        assert n_steps * job.sim_kwargs["dt"] / job.render.speed * job.render.fps < 100_000
+        assert n_steps * run.dt / job.render.speed * job.render.fps < 100_000
         return
     assert status == 2, text
     assert text.count("\n") == 1 and text.startswith("error: ") and "Traceback" not in text

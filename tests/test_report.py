@@ -118,12 +118,19 @@ def test_overshoot_claim_counts_each_comparison():
     assert v.verdict == CONDITIONAL and v.reason.startswith("3 of 4 lower; not lower: y undersh")
 
 
+def _configs(specs, **base):
+    """Each spec's run on a base configuration, as the job builds them."""
+    from auv_mujoco.runconfig import RunConfig
+
+    return [s.config(RunConfig.from_options("hybrid", **base)) for s in specs]
+
+
 @pytest.fixture(scope="module")
 def report_dir(tmp_path_factory):
     """A small real study (analytic engine, 1 s runs) saved and reported like the CLI."""
     out = tmp_path_factory.mktemp("study")
     specs = plan_study(("fsmc", "hybrid", "pd"), ("analytic",), noise=0.1, noise_run=10.0)
-    run_specs(specs, {"duration": 1.0}, out, workers=1)
+    run_specs(specs, _configs(specs, duration=1.0), out, workers=1)
     study = Study.load(out, specs)
     fig = out / "fig.png"
     fig.write_bytes(b"\x89PNG\r\n\x1a\nfake")
@@ -241,7 +248,7 @@ def test_fig5_table_drops_the_columns_of_runs_the_study_lacks():
 
 def test_partial_study_describes_only_its_runs(tmp_path):
     specs = plan_study(("hybrid",), ("analytic",), noise=0.1, noise_run=10.0)
-    run_specs(specs, {"duration": 1.0}, tmp_path, workers=1)
+    run_specs(specs, _configs(specs, duration=1.0), tmp_path, workers=1)
     study = Study.load(tmp_path, specs)
     md = write_report(study, tmp_path, paper_readings=False)["md"].read_text()
     for row in _rows_of_every_table(md):

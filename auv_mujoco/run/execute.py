@@ -18,6 +18,7 @@ from auv_mujoco.errors import AUVError
 from auv_mujoco.processes import process_pool
 from auv_mujoco.result import Result
 from auv_mujoco.run.plan import estimated_cost
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.simulate import simulate
 from auv_mujoco.study import RunSpec, save_run
 
@@ -37,15 +38,16 @@ class RunsFailed(AUVError):
         super().__init__(f"run {label}: " + " ".join(str(self.first).split()) + more)
 
 
-def run_one(spec: RunSpec, sim_kwargs: dict, out: Path, format: str = "parquet") -> Result:
-    """Simulate one run and save it under ``out / spec.label`` (trajectory in ``format``)."""
-    kwargs = {**sim_kwargs, "noise_std": spec.noise_std, **dict(spec.options)}
-    result = simulate(spec.controller, spec.engine, **kwargs)
+def run_one(spec: RunSpec, config: RunConfig, out: Path, format: str = "parquet") -> Result:
+    """Simulate ``config`` (the run ``spec`` of the study) and save it under
+    ``out / spec.label`` (trajectory in ``format``)."""
+    result = simulate(config)
     save_run(out, spec, result, format)
     return result
 
 
-def run_specs(specs: Sequence[RunSpec], sim_kwargs: dict, out: Path, *, workers: int = 1,
+def run_specs(specs: Sequence[RunSpec], configs: Sequence[RunConfig], out: Path, *,
+              workers: int = 1,
               progress: Callable[[RunSpec], None] | None = None,
               format: str = "parquet") -> list[Result]:
     """Every run of ``specs`` (longest first over ``workers`` processes), in plan order;
@@ -66,11 +68,11 @@ def run_specs(specs: Sequence[RunSpec], sim_kwargs: dict, out: Path, *, workers:
 
     if workers <= 1 or len(specs) <= 1:
         for i in order:
-            land(i, lambda i=i: run_one(specs[i], sim_kwargs, out, format))
+            land(i, lambda i=i: run_one(specs[i], configs[i], out, format))
     else:
         pool = process_pool(min(workers, len(specs)))
         try:
-            futures = {pool.submit(run_one, specs[i], sim_kwargs, out, format): i
+            futures = {pool.submit(run_one, specs[i], configs[i], out, format): i
                        for i in order}
             for f in as_completed(futures):
                 land(futures[f], f.result)

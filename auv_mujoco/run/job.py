@@ -37,6 +37,7 @@ from auv_mujoco.run.cli import OPTION_OF_FIELD, render_settings
 from auv_mujoco.run.execute import run_specs
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.study import RunSpec, Study
 
@@ -48,7 +49,7 @@ class Job:
     """A checked job: the plan, the simulation keywords and where everything goes."""
 
     specs: list[RunSpec]
-    sim_kwargs: dict
+    configs: list[RunConfig]
     out: Path
     videos: Path | None
     render: RenderSettings | None
@@ -94,6 +95,8 @@ def prepare(args: argparse.Namespace) -> Job:
     render = None if args.no_video else render_settings(args)
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
                        noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat)
+    base = RunConfig.from_options("hybrid", "analytic", **sim_kwargs)
+    configs = [spec.config(base) for spec in specs]  # every run checked before the first
     workers = args.workers or os.cpu_count() or 1
     scenario = Scenario(**{k: v for k, v in sim_kwargs.items()
                            if k in Scenario.field_names()})
@@ -118,7 +121,7 @@ def prepare(args: argparse.Namespace) -> Job:
     # for this job (refused if another job writes there or it holds earlier results).
     out = args.out if args.out is not None else new_default_directory()
     lock = claim_directory(out, "--out", overwrite=args.overwrite)
-    return Job(specs=specs, sim_kwargs=sim_kwargs, out=out, videos=videos, render=render,
+    return Job(specs=specs, configs=configs, out=out, videos=videos, render=render,
                workers=workers, figures=not args.no_figures,
                video_each=args.video_each, quiet=args.quiet, lock=lock,
                format=args.format)
@@ -141,7 +144,7 @@ def _timed(job: Job, name: str):
 def _simulate(job: Job) -> Study:
     done = _timed(job, "simulate")
     with _bar(job, len(job.specs), "simulate", "run") as bar:
-        results = run_specs(job.specs, job.sim_kwargs, job.out, workers=job.workers,
+        results = run_specs(job.specs, job.configs, job.out, workers=job.workers,
                             progress=lambda spec: (bar.set_postfix_str(spec.label),
                                                    bar.update(1)), format=job.format)
     done()
