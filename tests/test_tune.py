@@ -229,7 +229,9 @@ def test_journal_storage_resumes_exactly_after_sigkill_with_workers(tmp_path):
     assert all(kept[t.number] == (t.params, t.values) for t in before)
     for lost in (t for t in trials if t.state.name == "FAIL" and "failure" not in t.user_attrs):
         copy = [t for t in after if t.system_attrs.get("failed_trial") == lost.number]
-        assert copy and copy[0].params == lost.params  # re-run with the same parameters
+        assert copy  # re-run, with the same parameters where any had been drawn (a trial
+        # killed before its first parameter has none to keep)
+        assert not lost.params or copy[0].params == lost.params
 
 
 def test_local_journal_drops_a_line_cut_short(tmp_path):

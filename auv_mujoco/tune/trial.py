@@ -29,14 +29,16 @@ def evaluate(spec: TuneSpec, values: dict, *, engine: str | None = None,
              controller: str | None = None) -> tuple[dict, float]:
     """The aggregated objectives of ``values`` (gains) over the spec's scenarios, and
     the seconds spent inside simulate(); raises what simulate() raises."""
+    from auv_mujoco.runconfig import RunConfig
     from auv_mujoco.simulate import simulate
 
     gains = gains_from(values)
     family = controller or spec.family
     per, sim_s = [], 0.0
     for kwargs in spec.scenarios():
+        config = RunConfig.from_options(family, engine or spec.engine, gains=gains, **kwargs)
         start = time.perf_counter()
-        result = simulate(family, engine or spec.engine, gains=gains, **kwargs)
+        result = simulate(config)
         sim_s += time.perf_counter() - start
         per.append(measure(result, spec.window_from))
     return aggregate(per, spec.aggregate), sim_s
