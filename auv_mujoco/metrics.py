@@ -13,11 +13,13 @@ metric reuses one scratch column, so a run's metrics touch little fresh memory
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["HF_CUTOFF_HZ", "STEADY_FROM_S", "compute_metrics", "deviation", "fft_length",
-           "hf_power_fraction", "hf_rms", "rms_difference", "rms_error_norm",
-           "steady_metrics", "total_variation_rate"]
+           "hf_power_fraction", "hf_rms", "max_abs_error", "rms_difference", "rms_error_norm",
+           "steady_metrics", "total_variation_rate", "tracking_errors"]
 
 HF_CUTOFF_HZ = 5.0
 STEADY_FROM_S = 5.0  # [s] start of the steady-state window (at most half the run)
@@ -175,3 +177,22 @@ def steady_metrics(result) -> dict[str, float]:
     out = {k: m[k] for k in ("t_from", "tv_tau_X", "tv_tau_Y", "hf_power_fraction")}
     out["hf_rms_tau"] = hf_rms(result.t[keep], result.tau[keep])
     return out
+
+
+def max_abs_error(metrics: dict) -> float:
+    """``max(|e_x|, |e_y|)`` over the metrics window [m] (NaN if unknown)."""
+    values = [metrics.get(k) for k in ("e_x_max", "e_x_min", "e_y_max", "e_y_min")]
+    if any(v is None or not math.isfinite(v) for v in values):
+        return math.nan
+    return max(abs(v) for v in values)
+
+
+def tracking_errors(result) -> dict[str, float]:
+    """Max |e| and RMS e on x and y [m], and max |psi| [rad] (yaw is free by default),
+    of one closed-loop Result."""
+    e = result.error
+    return {"max_abs_e_x": float(np.abs(e[:, 0]).max()),
+            "max_abs_e_y": float(np.abs(e[:, 1]).max()),
+            "rms_e_x": float(np.sqrt(np.mean(e[:, 0] ** 2))),
+            "rms_e_y": float(np.sqrt(np.mean(e[:, 1] ** 2))),
+            "max_abs_psi": float(np.abs(result.eta[:, 2]).max())}

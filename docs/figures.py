@@ -183,8 +183,8 @@ def measure_fluid(values: dict, cache: dict) -> None:
 
     from auv_mujoco import AUVParams, simulate
     from auv_mujoco.engines.mujoco_engine import MujocoEngine
+    from auv_mujoco.metrics import tracking_errors
     from auv_mujoco.studies.calibration import calibrate, hull_residual
-    from auv_mujoco.studies.comparison import tracking_errors
     from auv_mujoco.studies.fluid import (
         apparent_inertia,
         decelerating_force,

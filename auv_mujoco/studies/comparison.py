@@ -18,7 +18,7 @@ import numpy as np
 
 from auv_mujoco.simulate import simulate
 
-__all__ = ["OpenLoopProfile", "compare", "main", "tracking_errors"]
+__all__ = ["OpenLoopProfile", "compare", "main"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,17 +46,6 @@ def compare(controller, *, mujoco_options: dict | None = None, **common):
     mj = simulate(controller, "mujoco", **common, **(mujoco_options or {}))
     an = simulate(controller, "analytic", **common)
     return np.abs(mj.eta - an.eta).max(axis=0), mj, an
-
-
-def tracking_errors(result) -> dict[str, float]:
-    """Max |e| and RMS e on x and y [m], and max |psi| [rad] (yaw is free by default),
-    of one closed-loop Result."""
-    e = result.error
-    return {"max_abs_e_x": float(np.abs(e[:, 0]).max()),
-            "max_abs_e_y": float(np.abs(e[:, 1]).max()),
-            "rms_e_x": float(np.sqrt(np.mean(e[:, 0] ** 2))),
-            "rms_e_y": float(np.sqrt(np.mean(e[:, 1] ** 2))),
-            "max_abs_psi": float(np.abs(result.eta[:, 2]).max())}
 
 
 def main(argv=None) -> None:

@@ -18,11 +18,12 @@ from tqdm import tqdm
 from auv_mujoco.clitools import CommandParser
 from auv_mujoco.engines.mujoco_engine import MujocoEngine
 from auv_mujoco.io import write_text
+from auv_mujoco.metrics import tracking_errors
 from auv_mujoco.mujoco.hydrodynamics import FluidHull
 from auv_mujoco.params import AUVParams
 from auv_mujoco.simulate import simulate
 from auv_mujoco.studies.calibration import DEFAULT_SPEEDS, calibrate, hull_residual
-from auv_mujoco.studies.comparison import OpenLoopProfile, compare, tracking_errors
+from auv_mujoco.studies.comparison import OpenLoopProfile, compare
 from auv_mujoco.studies.fluid import AXES, apparent_inertia, decelerating_force, rms, table1_drag
 
 __all__ = ["main", "measure"]

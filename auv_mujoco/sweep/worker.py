@@ -15,10 +15,11 @@ import math
 import time
 
 from auv_mujoco.errors import DivergenceError
+from auv_mujoco.metrics import max_abs_error
 from auv_mujoco.runconfig import SCHEMA, RunConfig
 from auv_mujoco.versions import versions
 
-__all__ = ["METRIC_NAMES", "OUTCOMES", "json_safe", "max_abs_error", "run_one"]
+__all__ = ["METRIC_NAMES", "OUTCOMES", "json_safe", "run_one"]
 
 OUTCOMES = ("ok", "diverged")
 METRIC_NAMES = ("e_x_max", "e_x_min", "e_y_max", "e_y_min", "rms_e_x", "rms_e_y",
@@ -30,14 +31,6 @@ METRIC_NAMES = ("e_x_max", "e_x_min", "e_y_max", "e_y_min", "rms_e_x", "rms_e_y"
 def _versions() -> dict:
     """Package versions, looked up once per worker process (a lookup costs milliseconds)."""
     return versions()
-
-
-def max_abs_error(metrics: dict) -> float:
-    """``max(|e_x|, |e_y|)`` over the metrics window [m] (NaN if unknown)."""
-    values = [metrics.get(k) for k in ("e_x_max", "e_x_min", "e_y_max", "e_y_min")]
-    if any(v is None or not math.isfinite(v) for v in values):
-        return math.nan
-    return max(abs(v) for v in values)
 
 
 def run_one(config: RunConfig) -> dict:
