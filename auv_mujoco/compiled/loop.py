@@ -10,7 +10,6 @@ FFT updates (:meth:`FastGL.commit`). Failed checks are re-raised by the pure loo
 from __future__ import annotations
 
 import gc
-import math
 
 import numpy as np
 
@@ -37,15 +36,10 @@ def run_steps(n0, n1, t, E, eta, nu, tau, x, mem, plant, nominal, law, path, lim
     y = np.empty(6)
     n_steps = t.shape[0] - 1
     for n in range(n0, n1):
-        for i in range(3):
-            eta[n, i] = x[i]
-            nu[n, i] = x[3 + i]
-        if not vehicle.state_ok(x, lim):
-            return options.STATE, n
-        t_x, t_y, t_n = control.tau(n, t[n], x, nominal, law, path, mem, op, op_paper)
-        tau[n, 0], tau[n, 1], tau[n, 2] = t_x, t_y, t_n
-        if not (math.isfinite(t_x) and math.isfinite(t_y) and math.isfinite(t_n)):
-            return options.TAU, n
+        status, t_x, t_y, t_n = control.recorded_tau(n, t, x, lim, nominal, law, path, mem,
+                                                     op, op_paper, eta, nu, tau)
+        if status != options.OK:
+            return status, n
         if n < n_steps:
             vehicle.rk4_step(plant, x, t_x + E[n, 0], t_y + E[n, 1], t_n + E[n, 2], law.dt,
                              k, y)

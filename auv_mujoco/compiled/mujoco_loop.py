@@ -35,7 +35,6 @@ The kernel is cached on disk under the laws' key plus this loop's C-API module
 
 from __future__ import annotations
 
-import math
 from collections import namedtuple
 
 import numpy as np
@@ -74,15 +73,10 @@ def run_mujoco_steps(n0, n1, t, E, eta, nu, tau, x, mem, nominal, law, path, lim
         x[0], x[1], x[2] = qpos[io.q_x], qpos[io.q_y], psi
         x[3], x[4] = vehicle.to_body(psi, qvel[io.d_x], qvel[io.d_y])
         x[5] = qvel[io.d_yaw]
-        for i in range(3):
-            eta[n, i] = x[i]
-            nu[n, i] = x[3 + i]
-        if not vehicle.state_ok(x, lim):
-            return options.STATE, n
-        t_x, t_y, t_n = control.tau(n, t[n], x, nominal, law, path, mem, op, op_paper)
-        tau[n, 0], tau[n, 1], tau[n, 2] = t_x, t_y, t_n
-        if not (math.isfinite(t_x) and math.isfinite(t_y) and math.isfinite(t_n)):
-            return options.TAU, n
+        status, t_x, t_y, t_n = control.recorded_tau(n, t, x, lim, nominal, law, path, mem,
+                                                     op, op_paper, eta, nu, tau)
+        if status != options.OK:
+            return status, n
         if n < n_steps:
             mj.ctrl[io.a_x], mj.ctrl[io.a_y], mj.ctrl[io.a_n] = t_x, t_y, t_n
             mj.coef[io.e], mj.coef[io.e + 1], mj.coef[io.e + 2] = E[n, 0], E[n, 1], E[n, 2]

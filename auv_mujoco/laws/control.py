@@ -20,12 +20,12 @@ import math
 
 from auv_mujoco.laws.gl import gl_pending, gl_push
 from auv_mujoco.laws.jit import law
-from auv_mujoco.laws.options import CAPUTO, CONTINUOUS, DISCRETE, HOLD, PD, SAT
+from auv_mujoco.laws.options import CAPUTO, CONTINUOUS, DISCRETE, HOLD, OK, PD, SAT, STATE, TAU
 from auv_mujoco.laws.reference import reference_xy
-from auv_mujoco.laws.vehicle import earth_a0, to_body
+from auv_mujoco.laws.vehicle import earth_a0, state_ok, to_body
 
 __all__ = ["a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
-           "pd_tau", "sign", "sliding_force", "sliding_tau", "surface", "switching_force",
+           "pd_tau", "recorded_tau", "sign", "sliding_force", "sliding_tau", "surface", "switching_force",
            "to_body", "tracking", "tau", "yaw_and_limits", "yaw_hold"]
 
 
@@ -202,3 +202,21 @@ def tau(n, t, x, p, law, path, mem, op, op_paper):
     else:
         t_x, t_y = sliding_tau(n, t, x, p, law, path, mem, op, op_paper)
     return yaw_and_limits(law, x[2], x[5], t_x, t_y)
+
+
+@law
+def recorded_tau(n, t, x, lim, p, law, path, mem, op, op_paper, eta, nu, out):
+    """Row n of a compiled loop: record the state ``x`` in ``eta``/``nu``, check it
+    against ``lim``, compute :func:`tau` and record it in ``out``, check it is finite.
+    Returns ``(status, t_x, t_y, t_n)``: ``OK``, or ``STATE`` / ``TAU`` for the caller's
+    error (the offending values are in row n)."""
+    for i in range(3):
+        eta[n, i] = x[i]
+        nu[n, i] = x[3 + i]
+    if not state_ok(x, lim):
+        return STATE, 0.0, 0.0, 0.0
+    t_x, t_y, t_n = tau(n, t[n], x, p, law, path, mem, op, op_paper)
+    out[n, 0], out[n, 1], out[n, 2] = t_x, t_y, t_n
+    if not (math.isfinite(t_x) and math.isfinite(t_y) and math.isfinite(t_n)):
+        return TAU, t_x, t_y, t_n
+    return OK, t_x, t_y, t_n
