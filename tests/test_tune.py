@@ -17,13 +17,8 @@ import pytest
 
 from auv_mujoco.tune import FAMILIES, PARAMETERS, TuneSpec, tune
 from auv_mujoco.tune.cli import main
-from auv_mujoco.tune.storage import (
-    LocalJournal,
-    WorkerMark,
-    finished,
-    open_storage,
-    reap_orphans,
-)
+from auv_mujoco.tune.journal import LocalJournal, WorkerMark, reap_orphans
+from auv_mujoco.tune.storage import finished, open_storage
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = {"duration": 1.0, "population": 4, "workers": 0}

@@ -25,8 +25,8 @@ from auv_mujoco.laws.reference import reference_xy
 from auv_mujoco.laws.vehicle import earth_a0, state_ok, to_body
 
 __all__ = ["a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
-           "pd_tau", "recorded_tau", "sign", "sliding_force", "sliding_tau", "surface", "switching_force",
-           "to_body", "tracking", "tau", "yaw_and_limits", "yaw_hold"]
+           "pd_tau", "recorded_tau", "sign", "sliding_force", "sliding_tau", "surface",
+           "switching_force", "to_body", "tracking", "tau", "yaw_and_limits", "yaw_hold"]
 
 
 @law

@@ -35,16 +35,9 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
+from auv_mujoco.tune.journal import WorkerMark, journal_path, reap_orphans
 from auv_mujoco.tune.spec import TuneSpec
-from auv_mujoco.tune.storage import (
-    ClaimLock,
-    WorkerMark,
-    finished,
-    journal_path,
-    may_ask,
-    open_storage,
-    reap_orphans,
-)
+from auv_mujoco.tune.storage import ClaimLock, finished, may_ask, open_storage
 from auv_mujoco.tune.trial import Objective, TrialFailed
 
 __all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]

@@ -1,0 +1,225 @@
+"""A study's journal file: Optuna's ``JournalStorage`` on a local append-only file.
+
+``journal:PATH`` (or a path ending ``.journal``) is for the processes of one machine.
+:class:`LocalJournal` is the backend: one ``write`` per storage operation, under an
+``flock``; it reads only what other processes appended since, and flushes the file to
+disk when a trial finishes. A journal has no heartbeat: each worker holds an ``flock``
+on a mark file (:class:`WorkerMark`) listing the trials it runs, and
+:func:`reap_orphans` fails and re-queues a running trial whose worker no longer holds its
+mark (the process died), at once and with the same parameters.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import warnings
+from pathlib import Path
+
+from auv_mujoco.errors import ConfigError
+
+__all__ = ["LocalJournal", "WorkerMark", "journal_path", "open_journal", "reap_orphans"]
+
+
+def journal_path(url: str) -> Path | None:
+    """The file of a ``journal:PATH`` storage, or of a ``PATH.journal`` (else None)."""
+    if not isinstance(url, str):
+        return None
+    if url.startswith("journal:"):
+        return Path(url[len("journal:"):]) if url[len("journal:"):].strip() else None
+    if url.endswith(".journal") and "://" not in url:
+        return Path(url)
+    return None
+
+
+def open_journal(url: str, path: Path):
+    """The Optuna ``JournalStorage`` on ``path`` (a ConfigError naming ``--storage`` if
+    it cannot be opened)."""
+    from optuna.storages import JournalStorage
+
+    if not path.parent.is_dir():
+        raise ConfigError("--storage", url, f"a journal file in an existing directory "
+                          f"({path.parent} does not exist)")
+    _register_backend()
+    try:
+        return JournalStorage(LocalJournal(path))
+    except (OSError, ValueError) as exc:
+        raise ConfigError("--storage", url, f"a readable Optuna journal file "
+                          f"({type(exc).__name__}: {exc})") from None
+
+
+class LocalJournal:
+    """An Optuna journal backend on a local file (see the module docstring).
+
+    Each append is one ``os.write`` on an ``O_APPEND`` descriptor under an exclusive
+    ``flock`` of the file, so the lines of several processes never interleave. The file
+    is flushed to disk (``fsync``) after a write that finishes a trial or changes the
+    study, not after each parameter: a killed process loses nothing it wrote (the
+    kernel holds it), a power cut can lose the trials that were still running. A line
+    cut short (a power cut during a write) is dropped when the file is next opened."""
+
+    _SYNC_OPS = (0, 1, 2, 3, 10)  # study created, deleted, its attributes; trials discarded
+    _STATE_OP = 6
+    _RUNNING, _WAITING = 0, 4
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        self._fd: int | None = None
+        self._pid: int | None = None
+        self._offset = 0  # bytes of whole lines read
+        self._count = 0  # lines read
+        fd = self._descriptor()
+        import fcntl
+
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        try:
+            self._drop_partial_tail(fd)
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+
+    def __getstate__(self) -> dict:
+        return {"path": self.path}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["path"])
+
+    def _descriptor(self) -> int:
+        if self._fd is None or self._pid != os.getpid():  # a forked child opens its own
+            self._fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)
+            self._pid = os.getpid()
+        return self._fd
+
+    @staticmethod
+    def _drop_partial_tail(fd: int) -> None:
+        size = os.fstat(fd).st_size
+        if size == 0 or os.pread(fd, 1, size - 1) == b"\n":
+            return
+        os.ftruncate(fd, os.pread(fd, size, 0).rfind(b"\n") + 1)
+
+    def read_logs(self, log_number_from: int):
+
+        if log_number_from < self._count:  # a fresh reader (JournalStorage restarted)
+            self._offset = self._count = 0
+        fd = self._descriptor()
+        size = os.fstat(fd).st_size
+        if size <= self._offset:
+            return
+        data = os.pread(fd, size - self._offset, self._offset)
+        end = data.rfind(b"\n") + 1  # only whole lines: a writer may be mid-line
+        lines = data[:end].splitlines()
+        first = self._count
+        self._count += len(lines)
+        self._offset += end
+        for number, line in enumerate(lines, start=first):
+            if number >= log_number_from:
+                yield json.loads(line)
+
+    def append_logs(self, logs: list) -> None:
+        import fcntl
+
+        text = "".join(json.dumps(log, separators=(",", ":")) + "\n" for log in logs)
+        data = text.encode("utf-8")
+        fd = self._descriptor()
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            if any(self._durable(log) for log in logs):
+                os.fsync(fd)
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+
+    def _durable(self, log: dict) -> bool:
+        op = log.get("op_code")
+        if op == self._STATE_OP:
+            return int(log.get("state", -1)) not in (self._RUNNING, self._WAITING)
+        return op in self._SYNC_OPS
+
+
+def _register_backend() -> None:
+    from optuna.storages.journal import BaseJournalBackend
+
+    BaseJournalBackend.register(LocalJournal)
+
+
+class WorkerMark:
+    """A journal worker's mark: a file beside the journal, ``flock``-ed while the worker
+    lives, listing the numbers of the trials it started (see :func:`reap_orphans`)."""
+
+    def __init__(self, journal: Path):
+        import fcntl
+        import uuid
+
+        self.path = Path(f"{journal}.worker-{os.getpid()}-{uuid.uuid4().hex[:8]}")
+        self._fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        fcntl.flock(self._fd, fcntl.LOCK_EX)
+
+    def add(self, number: int) -> None:
+        os.write(self._fd, f"{number}\n".encode())
+
+    def close(self) -> None:
+        if self._fd is not None:
+            with contextlib.suppress(OSError):
+                self.path.unlink()
+            with contextlib.suppress(OSError):
+                os.close(self._fd)
+            self._fd = None
+
+
+def _live_numbers(journal: Path) -> set[int]:
+    """Trial numbers listed by live workers' marks; a dead worker's mark is removed."""
+    import fcntl
+
+    live: set[int] = set()
+    for mark in journal.parent.glob(journal.name + ".worker-*"):
+        try:
+            fd = os.open(mark, os.O_RDONLY)
+        except OSError:
+            continue
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:  # its worker holds it: alive
+                text = os.pread(fd, os.fstat(fd).st_size, 0).decode(errors="replace")
+                live.update(int(n) for n in text.split() if n.isdigit())
+            else:  # nobody holds it: its worker is gone
+                with contextlib.suppress(OSError):
+                    mark.unlink()
+        finally:
+            os.close(fd)
+    return live
+
+
+def reap_orphans(study, url: str) -> int:
+    """On a journal storage, with the claim lock held: fail each running trial no live
+    worker lists and re-queue it with the same parameters; returns how many. Every
+    trial is created and listed under the claim lock, so a running trial nobody lists
+    was left by a process that died. Other storages: 0 (their heartbeat does this)."""
+    journal = journal_path(url)
+    if journal is None:
+        return 0
+    import optuna
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
+    from optuna.trial import TrialState
+
+    running = [t for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))]
+    if not running:
+        return 0
+    live = _live_numbers(journal)
+    reaped = 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        retry = RetryHeartbeatStaleTrialCallback()
+    for trial in running:
+        if trial.number in live:
+            continue
+        try:
+            if not study._storage.set_trial_state_values(trial._trial_id, TrialState.FAIL):
+                continue
+        except optuna.exceptions.UpdateFinishedTrialError:
+            continue
+        retry(study, study._storage.get_trial(trial._trial_id))
+        reaped += 1
+    return reaped
