@@ -19,6 +19,7 @@ exactly when they are the same run measured the same way.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import NamedTuple
 
 from auv_mujoco.controllers import ControllerGains
@@ -122,9 +123,9 @@ class RunConfig:
         return cls(controller=controller, engine=engine, duration=scenario.duration,
                    dt=scenario.dt, seed=scenario.seed, noise_std=scenario.noise_std,
                    perturbation=dict(scenario.plant_perturbation),
-                   vehicle=_overrides(params, AUVParams()),
-                   gains=_overrides(gains, ControllerGains()),
-                   scenario={k: v for k, v in _overrides(scenario, Scenario()).items()
+                   vehicle=_overrides(params, _default(AUVParams)),
+                   gains=_overrides(gains, _default(ControllerGains)),
+                   scenario={k: v for k, v in _overrides(scenario, _default(Scenario)).items()
                              if k not in top},
                    engine_options=dict(engine_options or {}), t_from=t_from)
 
@@ -204,6 +205,12 @@ def resolve(engine: str = "analytic", *, duration: float = 100.0, dt: float = 1e
     params = AUVParams() if params is None else params
     gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
     return RunParts(scenario, params, gains, e_opts)
+
+
+@functools.cache
+def _default(cls):
+    """The default instance of a frozen configuration dataclass (built once)."""
+    return cls()
 
 
 def _overrides(value, default) -> dict:
