@@ -153,12 +153,35 @@ class WorkerPool(ProcessPoolExecutor):
 
     def stop(self) -> None:
         """End now: queued tasks cancelled, running workers sent SIGTERM (each removes
-        its partial files and exits), then the pool joined."""
+        its partial files and exits), then the pool joined.
+
+        A worker ended that way may be half-way through a message in one of the pool's
+        pipes, and concurrent.futures would then wait for the rest of it forever (this
+        process would hang at exit). So the task queue is not joined at exit (its feeder
+        may be blocked writing to a worker that is gone; the tasks are cancelled anyway),
+        and once every worker is gone this process closes its own copy of the result
+        pipe's write end: the pool's manager thread then reads end-of-file instead of
+        waiting, and treats the pool as broken, as it is."""
+        queue = getattr(self, "_call_queue", None)  # concurrent.futures' task queue
+        results = getattr(self, "_result_queue", None)  # and result pipe (shutdown drops them)
+        if queue is not None:
+            with contextlib.suppress(Exception):
+                queue.cancel_join_thread()
         self.shutdown(wait=False, cancel_futures=True)
-        for child in multiprocessing.active_children():
-            if child.pid not in self._children_before:
-                with contextlib.suppress(OSError, ValueError):
-                    child.terminate()
+        children = [c for c in multiprocessing.active_children()
+                    if c.pid not in self._children_before]
+        for child in children:
+            with contextlib.suppress(OSError, ValueError):
+                child.terminate()
+        for child in children:
+            child.join(timeout=5)
+            if child.is_alive():
+                child.kill()
+                child.join(timeout=5)
+        writer = getattr(results, "_writer", None)
+        if writer is not None:
+            with contextlib.suppress(Exception):
+                writer.close()
         self.shutdown(wait=True)
 
 
