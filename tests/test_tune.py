@@ -254,3 +254,70 @@ def test_journal_running_trial_of_a_dead_worker_is_requeued(tmp_path):
     assert study.trials[2].params == study.trials[dead.number].params
     mark.close()  # the worker is gone: its trial is re-queued too
     assert reap_orphans(study, url) == 1 and study.trials[3].params == live.params
+
+
+def _run(family="hybrid", duration=20.0, **gains):
+    from auv_mujoco.runconfig import RunConfig
+    from auv_mujoco.simulate import simulate
+    from auv_mujoco.tune.space import SearchSpace, gains_from
+
+    values = dict(SearchSpace.build(family).paper_values(), **gains)
+    return simulate(RunConfig.from_options(family, "analytic", gains=gains_from(values),
+                                           duration=duration))
+
+
+def test_objectives_are_bit_for_bit_those_of_the_reference_metrics():
+    # measure() computes only what the objectives need; its values must be exactly
+    # those of compute_metrics + rms_error_norm, hf_rms and the effort formula
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from auv_mujoco.tune.objectives import measure, reference_measure
+
+    runs = [_run(), _run(switching="sat", boundary_layer=0.5), _run("pd"),
+            _run("fsmc", duration=1.0), _run(duration=7.3)]
+    rng = np.random.default_rng(5)
+    for n in (2, 3, 17, 4096, 4097, 10007, 20001):  # FFT trim and exact paths
+        t = np.arange(n) * 1e-3
+        runs.append(SimpleNamespace(t=t, eta=rng.standard_normal((n, 3)),
+                                    eta_d=rng.standard_normal((n, 3)),
+                                    tau=rng.standard_normal((n, 3)) * 100.0))
+    checked = 0
+    for result in runs:
+        end = float(result.t[-1])
+        for t_from in (0.0, 5.0, 0.5 * end, end, end + 1.0):
+            fast, reference = measure(result, t_from), reference_measure(result, t_from)
+            assert fast == reference, (result.t.shape, t_from)  # ==: bit for bit
+            checked += 1
+    assert checked == 5 * len(runs)
+
+
+def test_journal_flushes_finished_trials_in_the_background(tmp_path, monkeypatch):
+    import threading
+
+    from auv_mujoco.tune import journal as journal_module
+
+    calls = []
+    real = os.fsync
+    monkeypatch.setattr(journal_module.os, "fsync", lambda fd: (
+        calls.append(threading.current_thread().name), real(fd)))
+    monkeypatch.setattr(journal_module, "SYNC_S", 0.05)
+    journal = LocalJournal(tmp_path / "s.journal")
+    journal.append_logs([{"op_code": 0, "study_name": "s"}])  # the study: flushed at once
+    assert calls == ["MainThread"]
+    journal.append_logs([{"op_code": 5, "trial_id": 0, "param_name": "K1"}])
+    journal.append_logs([{"op_code": 6, "trial_id": 0, "state": 1, "values": [0.0]}])
+    assert calls == ["MainThread"]  # a finished trial: not while the worker waits
+    deadline = time.monotonic() + 5
+    while len(calls) < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert calls == ["MainThread", "journal-sync"]
+    journal.sync()  # nothing pending: nothing to do
+    assert len(calls) == 2
+    monkeypatch.setattr(journal_module, "SYNC_S", 60.0)
+    time.sleep(0.1)  # the flusher is back waiting
+    journal.append_logs([{"op_code": 6, "trial_id": 1, "state": 2}])
+    journal.sync()  # a worker ending: flushed now, not in 60 s
+    assert calls[-1] == "MainThread" and len(calls) == 3
+    assert len(list(LocalJournal(tmp_path / "s.journal").read_logs(0))) == 4

@@ -35,7 +35,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
-from auv_mujoco.tune.journal import WorkerMark, journal_path, reap_orphans
+from auv_mujoco.tune.journal import WorkerMark, journal_path, reap_orphans, sync_journal
 from auv_mujoco.tune.spec import TuneSpec
 from auv_mujoco.tune.storage import ClaimLock, finished, may_ask, open_storage
 from auv_mujoco.tune.trial import Objective, TrialFailed
@@ -104,8 +104,8 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
 
     start = time.perf_counter()
     with quiet_optuna():
-        study = optuna.load_study(study_name=spec.study_name,
-                                  storage=open_storage(spec.storage_url),
+        storage = open_storage(spec.storage_url)
+        study = optuna.load_study(study_name=spec.study_name, storage=storage,
                                   sampler=make_sampler(spec, existing, index))
         lock = ClaimLock.for_storage(spec.storage_url, spec.out)
         journal = journal_path(spec.storage_url)
@@ -144,6 +144,7 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
                 break
         finally:
             lock.release()
+            sync_journal(storage)  # the last trials on disk before the worker returns
             if mark is not None:
                 mark.close()
     return {"trials": ran[0], "sim_s": objective.sim_s, "wall_s": time.perf_counter() - start}

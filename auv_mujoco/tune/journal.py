@@ -3,7 +3,8 @@
 ``journal:PATH`` (or a path ending ``.journal``) is for the processes of one machine.
 :class:`LocalJournal` is the backend: one ``write`` per storage operation, under an
 ``flock``; it reads only what other processes appended since, and flushes the file to
-disk when a trial finishes. A journal has no heartbeat: each worker holds an ``flock``
+disk in the background within :data:`SYNC_S` of a trial finishing (at once when the
+study itself changes, and before a worker returns). A journal has no heartbeat: each worker holds an ``flock``
 on a mark file (:class:`WorkerMark`) listing the trials it runs, and
 :func:`reap_orphans` fails and re-queues a running trial whose worker no longer holds its
 mark (the process died), at once and with the same parameters.
@@ -14,12 +15,17 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import threading
+import time
 import warnings
 from pathlib import Path
 
 from auv_mujoco.errors import ConfigError
 
-__all__ = ["LocalJournal", "WorkerMark", "journal_path", "open_journal", "reap_orphans"]
+__all__ = ["SYNC_S", "LocalJournal", "WorkerMark", "journal_path", "open_journal",
+           "reap_orphans", "sync_journal"]
+
+SYNC_S = 0.5  # [s] the most a finished trial waits for its flush to disk
 
 
 def journal_path(url: str) -> Path | None:
@@ -53,11 +59,16 @@ class LocalJournal:
     """An Optuna journal backend on a local file (see the module docstring).
 
     Each append is one ``os.write`` on an ``O_APPEND`` descriptor under an exclusive
-    ``flock`` of the file, so the lines of several processes never interleave. The file
-    is flushed to disk (``fsync``) after a write that finishes a trial or changes the
-    study, not after each parameter: a killed process loses nothing it wrote (the
-    kernel holds it), a power cut can lose the trials that were still running. A line
-    cut short (a power cut during a write) is dropped when the file is next opened."""
+    ``flock`` of the file, so the lines of several processes never interleave. A write
+    that changes the study is flushed to disk (``fsync``) before it returns; a write
+    that finishes a trial is flushed by a background thread within :data:`SYNC_S`
+    (one ``fsync`` for every trial finished meanwhile), not while the worker waits:
+    an ``fsync`` is 1-5 ms, a tenth of a 20 s trial's simulation. :meth:`sync` flushes
+    what is pending now (the driver calls it as each worker ends). A killed process
+    loses nothing it wrote (the kernel holds it); a power cut can lose the trials that
+    were running and those finished in the last :data:`SYNC_S`, as the default SQLite
+    file in WAL mode with ``synchronous=NORMAL`` loses its last commits. A line cut
+    short (a power cut during a write) is dropped when the file is next opened."""
 
     _SYNC_OPS = (0, 1, 2, 3, 10)  # study created, deleted, its attributes; trials discarded
     _STATE_OP = 6
@@ -69,6 +80,9 @@ class LocalJournal:
         self._pid: int | None = None
         self._offset = 0  # bytes of whole lines read
         self._count = 0  # lines read
+        self._pending = threading.Event()  # a finished trial written, not yet flushed
+        self._flusher: threading.Thread | None = None
+        self._flusher_pid: int | None = None
         fd = self._descriptor()
         import fcntl
 
@@ -88,6 +102,8 @@ class LocalJournal:
         if self._fd is None or self._pid != os.getpid():  # a forked child opens its own
             self._fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)
             self._pid = os.getpid()
+            self._pending = threading.Event()
+            self._flusher = None
         return self._fd
 
     @staticmethod
@@ -126,22 +142,55 @@ class LocalJournal:
             view = memoryview(data)
             while view:
                 view = view[os.write(fd, view):]
-            if any(self._durable(log) for log in logs):
+            if any(log.get("op_code") in self._SYNC_OPS for log in logs):
                 os.fsync(fd)
+                self._pending.clear()
+                return
         finally:
             fcntl.flock(fd, fcntl.LOCK_UN)
+        if any(self._finishes(log) for log in logs):
+            self._flush_soon()
 
-    def _durable(self, log: dict) -> bool:
-        op = log.get("op_code")
-        if op == self._STATE_OP:
-            return int(log.get("state", -1)) not in (self._RUNNING, self._WAITING)
-        return op in self._SYNC_OPS
+    def _finishes(self, log: dict) -> bool:
+        return log.get("op_code") == self._STATE_OP and int(log.get("state", -1)) not in (
+            self._RUNNING, self._WAITING)
+
+    def _flush_soon(self) -> None:
+        self._pending.set()
+        if self._flusher is None or self._flusher_pid != os.getpid():
+            self._flusher_pid = os.getpid()
+            self._flusher = threading.Thread(target=self._flush_loop, name="journal-sync",
+                                             daemon=True)
+            self._flusher.start()
+
+    def _flush_loop(self) -> None:
+        pending, fd = self._pending, self._fd
+        while True:
+            pending.wait()
+            time.sleep(SYNC_S)  # one flush for the trials that finish meanwhile
+            pending.clear()  # before the flush: a write after it sets it again
+            with contextlib.suppress(OSError):
+                os.fsync(fd)
+
+    def sync(self) -> None:
+        """Flush to disk what has been written and not yet flushed."""
+        if self._fd is not None and self._pid == os.getpid() and self._pending.is_set():
+            self._pending.clear()
+            os.fsync(self._fd)
 
 
 def _register_backend() -> None:
     from optuna.storages.journal import BaseJournalBackend
 
     BaseJournalBackend.register(LocalJournal)
+
+
+def sync_journal(storage) -> None:
+    """Flush ``storage``'s journal file now if it is a :class:`LocalJournal` (else
+    nothing)."""
+    backend = getattr(storage, "_backend", None)
+    if isinstance(backend, LocalJournal):
+        backend.sync()
 
 
 class WorkerMark:

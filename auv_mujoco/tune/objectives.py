@@ -14,6 +14,10 @@ The robust form of an objective is its mean (or worst value) over several scenar
 (floored at :data:`FLOOR`): Pareto dominance is unchanged by a monotone map, and
 NSGA-II's crowding distance and the hypervolume then weigh decades alike (chattering
 spans 0.1 N to 1 kN across the family).
+
+:func:`measure` computes only what the three objectives need, bit for bit the values of
+:func:`reference_measure` (the package's ``compute_metrics``, ``rms_error_norm`` and
+``hf_rms``), which computes every metric and a second FFT the objectives do not use.
 """
 
 from __future__ import annotations
@@ -22,10 +26,17 @@ import math
 
 import numpy as np
 
-from auv_mujoco.metrics import STEADY_FROM_S, compute_metrics, hf_rms, rms_error_norm
+from auv_mujoco.metrics import (
+    HF_CUTOFF_HZ,
+    STEADY_FROM_S,
+    compute_metrics,
+    fft_length,
+    hf_rms,
+    rms_error_norm,
+)
 
 __all__ = ["AGGREGATES", "FLOOR", "OBJECTIVES", "UNITS", "aggregate", "default_t_from",
-           "measure", "to_study_values"]
+           "measure", "reference_measure", "to_study_values"]
 
 OBJECTIVES = ("tracking", "chattering", "effort")
 UNITS = {"tracking": "m", "chattering": "N", "effort": "N"}
@@ -41,8 +52,9 @@ def default_t_from(duration: float) -> float:
     return min(STEADY_FROM_S, 0.5 * float(duration))
 
 
-def measure(result, t_from: float) -> dict[str, float]:
-    """Every objective of one run (a :class:`~auv_mujoco.result.Result`)."""
+def reference_measure(result, t_from: float) -> dict[str, float]:
+    """Every objective of one run, from the package's metrics as defined (the reference
+    :func:`measure` equals bit for bit)."""
     keep = int(np.searchsorted(result.t, t_from, side="left"))
     keep = min(keep, result.t.shape[0] - 2)
     t, tau = result.t[keep:], result.tau[keep:]
@@ -51,6 +63,66 @@ def measure(result, t_from: float) -> dict[str, float]:
     return {"tracking": rms_error_norm(metrics),
             "chattering": hf_rms(t, tau),
             "effort": float(np.sqrt(np.mean(np.sum(xy * xy, axis=1))))}
+
+
+def measure(result, t_from: float) -> dict[str, float]:
+    """Every objective of one run (a :class:`~auv_mujoco.result.Result`): the values of
+    :func:`reference_measure`, computing only what they need (about 3x faster)."""
+    t, tau = result.t, result.tau
+    n = t.shape[0]
+    keep = min(int(np.searchsorted(t, t_from, side="left")), n - 2)
+    return {"tracking": _tracking(t, result.eta, result.eta_d, t_from),
+            "chattering": _hf_rms(t[keep:], tau[keep:]),
+            "effort": _rms_xy(tau[keep:, 0], tau[keep:, 1])}
+
+
+def _rms_xy(x: np.ndarray, y: np.ndarray) -> float:
+    """``sqrt(mean_t (x^2 + y^2))``: ``np.sum(xy * xy, axis=1)`` over two columns adds
+    the same two squares per row, here without the per-row reduction."""
+    s = np.multiply(x, x)
+    s += np.multiply(y, y)
+    return float(np.sqrt(np.mean(s)))
+
+
+def _tracking(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, t_from: float) -> float:
+    """``rms_error_norm(compute_metrics(...))``: its window and its per-axis RMS, the
+    same operations on the same samples, without the other metrics."""
+    start = int(np.searchsorted(t, t_from, side="left"))
+    if start >= t.shape[0]:
+        start = 0
+    rms = []
+    for i in range(2):
+        e = np.subtract(eta_d[start:, i], eta[start:, i])
+        rms.append(float(np.sqrt(np.mean(np.square(e, out=e)))))
+    return float(np.hypot(rms[0], rms[1]))
+
+
+_LOW_BINS: dict[tuple[int, float, float], int] = {}
+
+
+def _hf_rms(t: np.ndarray, tau: np.ndarray, cutoff_hz: float = HF_CUTOFF_HZ) -> float:
+    """``hf_rms(t, tau)``: the same transforms of the same samples, laid out as two
+    contiguous rows instead of the strided two-column view (each column is transformed
+    alone either way; elementwise work on a strided pair is about 10x slower)."""
+    x = np.asarray(tau, float)[:, :2]
+    n = fft_length(x.shape[0])
+    x = x[x.shape[0] - n:]
+    if n < 2:
+        return 0.0
+    dt = float(t[1] - t[0])
+    key = (n, dt, float(cutoff_hz))
+    low = _LOW_BINS.get(key)
+    if low is None:  # the bins hf_rms zeroes (frequency <= cutoff), a prefix
+        low = _LOW_BINS[key] = int(np.count_nonzero(np.fft.rfftfreq(n, dt) <= cutoff_hz))
+    rows = np.empty((2, n))
+    for i in range(2):
+        # x.mean(axis=0) sums each column in order, as add.accumulate does
+        mean = np.add.accumulate(x[:, i], out=rows[i])[-1] / n
+        np.subtract(x[:, i], mean, out=rows[i])
+    spectrum = np.fft.rfft(rows, axis=1)
+    spectrum[:, :low] = 0.0
+    high = np.fft.irfft(spectrum, n=n, axis=1)
+    return _rms_xy(high[0], high[1])
 
 
 def aggregate(per_scenario: list[dict[str, float]], how: str) -> dict[str, float]:
