@@ -1,4 +1,5 @@
-"""Vehicle parameters: the paper's Table 1."""
+"""Vehicle parameters: the paper's Table 1, and the out-of-plane terms of the 6-DOF
+vehicle (not in the paper: each value's rule is in :data:`OUT_OF_PLANE`)."""
 
 from __future__ import annotations
 
@@ -10,9 +11,31 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.validation import check_finite, check_negative, check_positive
 
-__all__ = ["AUVParams"]
+__all__ = ["AUVParams", "OUT_OF_PLANE"]
 
-_HYDRO_FIELDS = ("X_u", "Y_v", "N_r", "X_udot", "Y_vdot", "N_rdot", "X_uu", "Y_vv", "N_rr")
+_HYDRO_FIELDS = ("X_u", "Y_v", "N_r", "X_udot", "Y_vdot", "N_rdot", "X_uu", "Y_vv", "N_rr",
+                 "Z_w", "K_p", "M_q", "Z_wdot", "K_pdot", "M_qdot", "Z_ww", "K_pp", "M_qq")
+
+# The 6-DOF vehicle's parameters that Table 1 does not give, each with its value's rule
+# (field: unit, rule). The hull is a body of revolution about x (a 1.5 m x 0.5 m
+# torpedo): heave behaves like sway and pitch like yaw; roll terms are small.
+OUT_OF_PLANE = {
+    "inertia_x": ("kg m^2", "roll inertia of a slender hull: I_x = I_z / 10 (assumed)"),
+    "inertia_y": ("kg m^2", "body of revolution: I_y = I_z (Table 1)"),
+    "Z_w": ("kg/s", "heave like sway: Z_w = Y_v (Table 1)"),
+    "K_p": ("kg m^2/s", "small roll damping: K_p = N_r / 10 (assumed)"),
+    "M_q": ("kg m^2/s", "pitch like yaw: M_q = N_r (Table 1)"),
+    "Z_wdot": ("kg", "heave like sway: Z_wdot = Y_vdot (Table 1)"),
+    "K_pdot": ("kg m^2", "roll added inertia of the fins only: K_pdot = I_x / 10 (assumed)"),
+    "M_qdot": ("kg m^2", "pitch like yaw: M_qdot = N_rdot (Table 1)"),
+    "Z_ww": ("kg/m", "heave like sway: Z_|w|w = Y_|v|v (Table 1)"),
+    "K_pp": ("kg m^2", "small roll drag: K_|p|p = N_|r|r / 50 (assumed)"),
+    "M_qq": ("kg m^2", "pitch like yaw: M_|q|q = N_|r|r (Table 1)"),
+    "buoyancy_ratio": ("-", "neutral buoyancy: B / W = 1 (assumed)"),
+    "metacentric_height": ("m", "centre of buoyancy 5 cm above the centre of gravity "
+                                "(assumed; a few cm is usual for small AUVs)"),
+    "gravity": ("m/s^2", "standard gravity, 9.81"),
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -24,6 +47,14 @@ class AUVParams:
     ``X_udot``, ``Y_vdot`` [kg], ``N_rdot`` [kg m^2]; quadratic damping ``X_uu``,
     ``Y_vv`` [kg/m], ``N_rr`` [kg m^2] (the paper's X_|u|u, Y_|v|v, N_|r|r).
     Hydrodynamic derivatives follow the SNAME sign convention and are <= 0.
+
+    The 6-DOF vehicle adds the out-of-plane terms, defaults by the rules of
+    :data:`OUT_OF_PLANE`: ``inertia_x``, ``inertia_y`` [kg m^2]; heave, roll and pitch
+    damping ``Z_w``, ``K_p``, ``M_q``, added mass ``Z_wdot``, ``K_pdot``, ``M_qdot`` and
+    quadratic damping ``Z_ww``, ``K_pp``, ``M_qq``; ``buoyancy_ratio`` B/W [-] (weight
+    W = mass * gravity), ``metacentric_height`` BG [m] (the centre of buoyancy above
+    the centre of gravity, which is the body origin), ``gravity`` [m/s^2]. The 3-DOF
+    model ignores them.
     """
 
     mass: float = 185.0
@@ -37,11 +68,29 @@ class AUVParams:
     X_uu: float = -100.0
     Y_vv: float = -200.0
     N_rr: float = -100.0
+    inertia_x: float = 5.0
+    inertia_y: float = 50.0
+    Z_w: float = -100.0
+    K_p: float = -5.0
+    M_q: float = -50.0
+    Z_wdot: float = -80.0
+    K_pdot: float = -0.5
+    M_qdot: float = -30.0
+    Z_ww: float = -200.0
+    K_pp: float = -2.0
+    M_qq: float = -100.0
+    buoyancy_ratio: float = 1.0
+    metacentric_height: float = 0.05
+    gravity: float = 9.81
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "mass", check_positive("AUVParams.mass", self.mass))
-        set_(self, "inertia_z", check_positive("AUVParams.inertia_z", self.inertia_z))
+        for name in ("mass", "inertia_z", "inertia_x", "inertia_y", "gravity"):
+            set_(self, name, check_positive(f"AUVParams.{name}", getattr(self, name)))
+        set_(self, "buoyancy_ratio",
+             check_positive("AUVParams.buoyancy_ratio", self.buoyancy_ratio, allow_zero=True))
+        set_(self, "metacentric_height",
+             check_finite("AUVParams.metacentric_height", self.metacentric_height))
         for name in _HYDRO_FIELDS:
             set_(self, name, check_negative(f"AUVParams.{name}", getattr(self, name)))
 

@@ -18,15 +18,8 @@
       <!-- armature = isotropic added mass min(-X_udot, -Y_vdot) = 30 kg;
            damping = isotropic share of the (gear-scaled) linear damping = 70 kg/s. -->
       <joint type="slide" armature="30" damping="70"/>
-      <geom contype="0" conaffinity="0" group="1" material="hull"/>
       <site group="4" size="0.03" rgba="1 0.3 0.1 1"/>
       <motor ctrllimited="false"/>
-      <default class="hull">
-        <geom type="ellipsoid" size="0.75 0.25 0.25" fluidshape="ellipsoid"/>
-      </default>
-      <default class="fin">
-        <geom type="box" size="0.09 0.01 0.14" material="fin"/>
-      </default>
     </default>
   </default>
 
@@ -44,13 +37,7 @@
       <joint name="y" axis="0 1 0"/>
       <!-- yaw: armature = -N_rdot = 30, damping = -N_r = 50 (linear), -N_|r|r = 100 (r|r|) -->
       <joint name="yaw" type="hinge" axis="0 0 1" armature="30" damping="50 100"/>
-      <geom name="hull" class="hull"/>
-      <geom name="fin_top" class="fin" pos="-0.66 0 0.2"/>
-      <geom name="fin_bottom" class="fin" pos="-0.66 0 -0.2"/>
-      <geom name="fin_port" class="fin" pos="-0.66 0.2 0" euler="1.5707963 0 0"/>
-      <geom name="fin_starboard" class="fin" pos="-0.66 -0.2 0" euler="1.5707963 0 0"/>
-      <geom name="propeller" type="cylinder" size="0.08 0.015" pos="-0.78 0 0"
-            euler="0 1.5707963 0" material="fin"/>
+      <include file="hull.xml"/>
       <!-- Body-frame thrusters act at the centre of mass; imu carries the sensors. -->
       <site name="thruster" pos="0 0 0"/>
       <site name="imu" pos="0 0 0"/>

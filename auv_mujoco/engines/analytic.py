@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.engines.base import Engine, register_engine
+from auv_mujoco.engines.base import Engine, register_engine, register_engine6
 from auv_mujoco.laws import vehicle as law
-from auv_mujoco.laws.records import vehicle
+from auv_mujoco.laws import vehicle6 as law6
+from auv_mujoco.laws.records import vehicle, vehicle6
 
-__all__ = ["AnalyticEngine", "rk4_step"]
+__all__ = ["AnalyticEngine", "AnalyticEngine6", "rk4_step"]
 
 
 def rk4_step(params, x: np.ndarray, force: np.ndarray, h: float) -> np.ndarray:
@@ -33,3 +34,43 @@ class AnalyticEngine(Engine):
 
     def step(self, tau, disturbance):
         self._x = rk4_step(self._vehicle, self._x, tau + disturbance, self.dt)
+
+
+@register_engine6("analytic")
+class AnalyticEngine6(Engine):
+    """The 6-DOF model of :mod:`auv_mujoco.laws.vehicle6` (quaternion attitude), RK4."""
+
+    dof = 6
+
+    def __init__(self, params, dt, *, thrust_offset=(0.0, 0.0, 0.0), **options):
+        super().__init__(params, dt, **options)
+        self.thrust_offset = tuple(float(r) for r in thrust_offset)
+        self._p = vehicle6(params, self.thrust_offset)
+        self._k, self._y, self._f = np.empty((4, 12)), np.empty(13), np.empty(6)
+
+    def reset(self, eta0, nu0):
+        eta0, nu0 = [float(v) for v in eta0], [float(v) for v in nu0]
+        q = law6.quaternion(*eta0[3:])
+        self._x = np.array([*eta0[:3], *q, *law6.to_earth(law6.rotation(*q), *nu0[:3]),
+                            *nu0[3:]])
+        self._psi = eta0[5]
+
+    def state(self):
+        x = self._x
+        phi, theta, psi = law6.euler(x[3], x[4], x[5], x[6])
+        self._psi = law6.unwrap(psi, self._psi)
+        u, v, w = law6.to_body(law6.rotation(x[3], x[4], x[5], x[6]), x[7], x[8], x[9])
+        return (np.array([x[0], x[1], x[2], phi, theta, self._psi]),
+                np.array([u, v, w, x[10], x[11], x[12]]))
+
+    def step(self, tau, disturbance, current=None):
+        f = self._f
+        f[:] = law6.thrust_wrench(self._p, *map(float, tau))
+        f[0] += disturbance[0]
+        f[1] += disturbance[1]
+        f[5] += disturbance[2]
+        c_x, c_y = (0.0, 0.0) if current is None else map(float, current)
+        law6.rk4_step(self._p, self._x, f, c_x, c_y, float(self.dt), self._k, self._y)
+
+    def metadata(self) -> dict:
+        return {"engine": self.name, "dof": 6, "thrust_offset": list(self.thrust_offset)}

@@ -58,39 +58,53 @@ class MujocoEngine(Engine):
 
     options = tuple(_DEFAULTS)
 
+    dof = 3
+    default_model = DEFAULT_MODEL
+    hydrodynamics_modes = HYDRODYNAMICS
+
     def __init__(self, params, dt, **options):
         super().__init__(params, dt, **options)
         opts = {**_DEFAULTS, **options}
-        self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"], HYDRODYNAMICS)
+        self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"],
+                                          self.hydrodynamics_modes)
         self.integrator = check_choice("integrator", opts["integrator"], INTEGRATORS)
         passive = check_choice("passive", opts["passive"], CALLBACKS)
         hull = _hull(opts["fluid_hull"])
         if opts["model_path"] is not None and not isinstance(opts["model_path"], (str, Path)):
             raise ConfigError("model_path", opts["model_path"], "None or a file path (a string)")
-        self.model_path = Path(DEFAULT_MODEL if opts["model_path"] is None
+        self.model_path = Path(self.default_model if opts["model_path"] is None
                                else opts["model_path"])
         self.hull = hull
         self.model = load_model(self.model_path,
                                 hull_size=None if hull is None else hull.semi_axes,
                                 hull_fluidcoef=None if hull is None else hull.fluidcoef)
-        self.ids = resolve_ids(self.model, self.model_path)
-        coefficients = configure(self.hydrodynamics, self.model, self.ids, params)
+        coefficients = self._configure(params)
         self.model.opt.timestep = dt
         self.model.opt.integrator = INTEGRATORS[self.integrator]
         self.data = mujoco.MjData(self.model)
         mujoco.mj_setConst(self.model, self.data)
         self.forces = PassiveForces(self.data, self.ids, coefficients, kind=passive)
-        self._disturbance = self.forces.coefficients[DISTURBANCE]  # a view
-        acts = self.ids.actuators
-        self._ctrl = (self.data.ctrl[: 3] if acts == (0, 1, 2) else None)
-        self._qpos, self._qvel = self.data.qpos, self.data.qvel  # views, fixed buffers
-        self._qpos_adr = self.ids.qpos
-        self._dof_adr = self.ids.dof
+        self._views()
         self._t_prev = 0.0
         self._sessions = 0
         # Live view of MuJoCo's warning counters: it ignores a bad ctrl and resets mjData
         # on a bad qpos/qvel/qacc with a warning only, so any warning ends the run.
         self._warnings = self.data.warning.number
+
+    def _configure(self, params) -> np.ndarray:
+        """Resolve the vehicle's elements (``self.ids``) and write ``params`` into the
+        model; return the applied terms' coefficients."""
+        self.ids = resolve_ids(self.model, self.model_path)
+        return configure(self.hydrodynamics, self.model, self.ids, params)
+
+    def _views(self) -> None:
+        self._disturbance = self.forces.coefficients[DISTURBANCE]  # a view
+        self._current = None
+        acts = self.ids.actuators
+        self._ctrl = (self.data.ctrl[: 3] if acts == (0, 1, 2) else None)
+        self._qpos, self._qvel = self.data.qpos, self.data.qvel  # views, fixed buffers
+        self._qpos_adr = self.ids.qpos
+        self._dof_adr = self.ids.dof
 
     @contextlib.contextmanager
     def session(self):
@@ -128,17 +142,32 @@ class MujocoEngine(Engine):
         u, v = to_body(psi, w.item(dx), w.item(dy))
         return np.array((q.item(ix), q.item(iy), psi)), np.array((u, v, w.item(dyaw)))
 
-    def apply(self, tau, disturbance) -> None:
-        """Set ``tau`` on the actuators (data.ctrl) and hold ``E`` for the applied terms."""
+    def apply(self, tau, disturbance, current=None) -> None:
+        """Set ``tau`` on the actuators (data.ctrl), hold ``E`` for the applied terms and
+        the earth-frame current ``(c_x, c_y)`` [m/s] (None: still water)."""
         if self._ctrl is not None:
             self._ctrl[:] = tau
         else:
             self.data.ctrl[list(self.ids.actuators)] = tau
         self._disturbance[:] = disturbance
+        if current is not None:
+            self.set_current(current)
 
-    def step(self, tau, disturbance) -> None:
-        """One ``mj_step`` of ``dt`` with ``tau`` (actuators) and ``E`` (applied) held."""
-        self.apply(tau, disturbance)
+    def set_current(self, current) -> None:
+        """Hold the earth-frame current ``(c_x, c_y)`` [m/s]: MuJoCo's ``wind`` (the
+        medium's velocity) for the fluid model, the applied terms' input otherwise."""
+        if self.hydrodynamics == "fluid":
+            self.model.opt.wind[:2] = current
+        elif self._current is not None:
+            self._current[:] = current
+        elif current[0] != 0.0 or current[1] != 0.0:
+            raise ConfigError("current", tuple(current),
+                              "still water for an engine built without a current")
+
+    def step(self, tau, disturbance, current=None) -> None:
+        """One ``mj_step`` of ``dt`` with ``tau`` (actuators), ``E`` (applied) and the
+        current held."""
+        self.apply(tau, disturbance, current)
         if self._sessions:
             self.forces.step(self.model)
         else:

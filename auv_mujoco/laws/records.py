@@ -17,7 +17,8 @@ from auv_mujoco.laws.options import (
 )
 
 __all__ = ["GLArrays", "LawParams", "Limits", "MEMORY_DTYPE", "PathParams", "Vehicle",
-           "gl_arrays", "law_params", "limits", "new_memory", "path_params", "vehicle"]
+           "gl_arrays", "law_params", "limits", "new_memory", "path_params", "vehicle",
+           "vehicle6"]
 
 # Mass terms m_u, m_v, m_r and the damping d_i = lin_i + quad_i |nu_i| (Table 1, Eq. 2).
 Vehicle = namedtuple("Vehicle", "m_u m_v m_r lin_u lin_v lin_r quad_u quad_v quad_r")
@@ -45,6 +46,34 @@ def vehicle(params) -> Vehicle:
     lin, quad = params.linear_damping, params.quadratic_damping
     return Vehicle(float(params.m_u), float(params.m_v), float(params.m_r),
                    *map(float, lin), *map(float, quad))
+
+
+def vehicle6(params, thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """The 6-DOF vehicle of an ``AUVParams`` as the float vector of
+    :data:`~.vehicle6.P6_NAMES`, the thrust line through ``thrust_offset`` [m]."""
+    from auv_mujoco.laws.vehicle6 import P6_NAMES
+
+    added = (-params.X_udot, -params.Y_vdot, -params.Z_wdot,
+             -params.K_pdot, -params.M_qdot, -params.N_rdot)
+    rigid = (params.inertia_x, params.inertia_y, params.inertia_z)
+    lin = (params.X_u, params.Y_v, params.Z_w, params.K_p, params.M_q, params.N_r)
+    quad = (params.X_uu, params.Y_vv, params.Z_ww, params.K_pp, params.M_qq, params.N_rr)
+    weight = params.mass * params.gravity
+    values = {
+        "mass": params.mass,
+        **{f"m_{a}": (params.mass if i < 3 else rigid[i - 3]) + added[i]
+           for i, a in enumerate("uvwpqr")},
+        **{f"a_{a}": added[i] for i, a in enumerate("uvw")},
+        "I_x": rigid[0], "I_y": rigid[1], "I_z": rigid[2],
+        **{f"a_{a}": added[3 + i] for i, a in enumerate("pqr")},
+        **{f"lin_{a}": -lin[i] for i, a in enumerate("uvwpqr")},
+        **{f"quad_{a}": -quad[i] for i, a in enumerate("uvwpqr")},
+        "weight": weight, "buoyancy": params.buoyancy_ratio * weight,
+        "z_b": params.metacentric_height,
+        "thrust_x": thrust_offset[0], "thrust_y": thrust_offset[1],
+        "thrust_z": thrust_offset[2],
+    }
+    return np.array([float(values[name]) for name in P6_NAMES])
 
 
 def path_params(kind: str, **values: float) -> PathParams:

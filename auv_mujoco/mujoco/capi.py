@@ -6,8 +6,11 @@ the address of the C function ``mj_step``. Everything auv_mujoco does with them 
 
 **Passive callback.** One compiled callback (a numba ``cfunc``) serves any number of
 vehicles stepping at once, in any threads: it looks the ``mjData`` it is called with up
-in :data:`TABLE`, a fixed table of rows ``(mjData address, &qpos[yaw], &qvel[x, y, yaw],
-&qfrc_passive[x, y, yaw], &coefficients[0], Python hook)``, and leaves any other mjData
+in :data:`TABLE`, a fixed table of rows ``(mjData address, 8 buffer addresses, Python
+hook, vehicle)``: for the planar vehicle ``&qpos[yaw], &qvel[x, y, yaw],
+&qfrc_passive[x, y, yaw], &coefficients[0]``, for the 6-DOF vehicle (:data:`FREE`)
+``&qpos[free], &qvel[free], &qfrc_passive[free]``, unused, ``&coefficients[0]``;
+and leaves any other mjData
 untouched (MuJoCo's compiler, for one, steps mjData of its own). A vehicle holds a row
 only while it steps (:func:`passive_hook`, entered once per run); rows are claimed and
 released under a lock. While at least one vehicle is active the callback is installed;
@@ -51,13 +54,15 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.laws.hydro import COEF_NAMES, applied_force
+from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
 
-__all__ = ["CAPACITY", "HOOK", "ROW", "TABLE", "active_vehicles", "address", "c_call",
+__all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address", "c_call",
            "last_warning", "library", "mj_step_address", "passive_hook",
            "unavailable_reason", "warnings_captured"]
 
 CAPACITY = 256  # vehicles stepping at once in one process
-ROW = 10  # int64 per row: mjData address, 8 buffer addresses, a Python hook (or 0)
+ROW = 11  # int64 per row: mjData address, 8 buffer addresses, a Python hook (or 0), vehicle
+PLANAR, FREE = 0, 1  # the vehicle of a row: planar joints (x, y, yaw) or a free joint
 # Row 0 is the header: [highest row index that may be in use, foreign C callback or 0].
 TABLE = np.zeros((CAPACITY + 1) * ROW, dtype=np.int64)
 HOOK = ctypes.CFUNCTYPE(None, ctypes.c_int64, ctypes.c_int64)  # void (*)(model, data)
@@ -82,14 +87,18 @@ def address(obj) -> int:
 
 
 @contextlib.contextmanager
-def passive_hook(data_address: int, owner, pointers: tuple[int, ...], hook=None):
+def passive_hook(data_address: int, owner, pointers: tuple[int, ...], hook=None,
+                 vehicle: int = PLANAR):
     """While inside, MuJoCo applies ``owner``'s terms to the mjData at ``data_address``:
-    the compiled terms reading ``pointers`` (the 8 buffer addresses of a row), or, with
-    ``hook`` (a :data:`HOOK` ctypes function), that function. ``owner`` must own those
-    buffers (and ``hook``); it is kept alive until the block ends."""
+    the compiled terms of ``vehicle`` (:data:`PLANAR` or :data:`FREE`) reading
+    ``pointers`` (the 8 buffer addresses of a row), or, with ``hook`` (a :data:`HOOK`
+    ctypes function), that function. ``owner`` must own those buffers (and ``hook``);
+    it is kept alive until the block ends."""
     hook_address = 0 if hook is None else int(ctypes.cast(hook, ctypes.c_void_p).value)
+    if len(pointers) != 8 or vehicle not in (PLANAR, FREE):
+        raise ValueError("a passive row takes 8 buffer addresses and a known vehicle")
     with _lock:
-        row = _claim_row(data_address, tuple(pointers) + (hook_address,), owner)
+        row = _claim_row(data_address, tuple(pointers) + (hook_address, vehicle), owner)
         try:
             _install()
         except BaseException:
@@ -204,11 +213,12 @@ def _compiled():
 
     f64_at, i64_at, call = _intrinsics()
     table_address, row_size, n_total = _TABLE_ADDRESS, ROW, (CAPACITY + 1) * ROW
-    n_coef = len(COEF_NAMES)
+    n_coef, n_coef6 = len(COEF_NAMES), len(COEF6_NAMES)
 
     @numba.cfunc(types.void(types.int64, types.int64), nopython=True)
     def _passive(model, data):
-        """Adds ``laws.hydro.applied_force`` (the function itself) to qfrc_passive."""
+        """Adds ``laws.hydro.applied_force`` or ``laws.hydro6.applied_force6`` (the
+        functions themselves) to qfrc_passive."""
         table = numba.carray(i64_at(table_address), n_total)
         b = 0
         for row in range(1, table[0] + 1):
@@ -221,6 +231,12 @@ def _compiled():
             return
         if table[b + 9] != 0:  # a Python hook for this vehicle
             call(table[b + 9], model, data)
+            return
+        if table[b + 10] == 1:  # FREE: the 6-DOF vehicle
+            applied_force6(numba.carray(f64_at(table[b + 8]), n_coef6),
+                           numba.carray(f64_at(table[b + 1]), 7),
+                           numba.carray(f64_at(table[b + 2]), 6),
+                           numba.carray(f64_at(table[b + 3]), 6))
             return
         psi = numba.carray(f64_at(table[b + 1]), 1)[0]
         w_x = numba.carray(f64_at(table[b + 2]), 1)[0]

@@ -25,6 +25,7 @@ __all__ = [
     "VEHICLE_MODEL",
     "VehicleIds",
     "load_model",
+    "object_id",
     "resolve_ids",
 ]
 
@@ -109,7 +110,8 @@ def _compile_with_hull(path: Path, size, fluidcoef) -> mujoco.MjModel:
     return spec.compile()
 
 
-def _id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str, path: str) -> int:
+def object_id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str, path: str) -> int:
+    """The id of the element ``name`` of type ``obj``, or a ConfigError naming ``path``."""
     i = mujoco.mj_name2id(model, obj, name)
     if i < 0:
         kind = obj.name.removeprefix("mjOBJ_").lower()
@@ -121,7 +123,7 @@ def resolve_ids(model: mujoco.MjModel, path: str | Path = "model") -> VehicleIds
     """Resolve the vehicle's elements by name and check the joint types."""
     path = str(path)
     obj = mujoco.mjtObj
-    joints = tuple(_id(model, obj.mjOBJ_JOINT, n, path) for n in JOINT_NAMES)
+    joints = tuple(object_id(model, obj.mjOBJ_JOINT, n, path) for n in JOINT_NAMES)
     types = (mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE,
              mujoco.mjtJoint.mjJNT_HINGE)
     for name, j, kind in zip(JOINT_NAMES, joints, types, strict=True):
@@ -130,12 +132,12 @@ def resolve_ids(model: mujoco.MjModel, path: str | Path = "model") -> VehicleIds
                               f"joint {name!r} of type {kind.name.removeprefix('mjJNT_')}")
     key = mujoco.mj_name2id(model, obj.mjOBJ_KEY, "home")
     return VehicleIds(
-        body=_id(model, obj.mjOBJ_BODY, BODY_NAME, path),
-        hull=_id(model, obj.mjOBJ_GEOM, HULL_NAME, path),
-        thruster=_id(model, obj.mjOBJ_SITE, THRUSTER_SITE, path),
+        body=object_id(model, obj.mjOBJ_BODY, BODY_NAME, path),
+        hull=object_id(model, obj.mjOBJ_GEOM, HULL_NAME, path),
+        thruster=object_id(model, obj.mjOBJ_SITE, THRUSTER_SITE, path),
         joints=joints,
         qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
         dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
-        actuators=tuple(_id(model, obj.mjOBJ_ACTUATOR, n, path) for n in ACTUATOR_NAMES),
+        actuators=tuple(object_id(model, obj.mjOBJ_ACTUATOR, n, path) for n in ACTUATOR_NAMES),
         home_key=int(key),
     )

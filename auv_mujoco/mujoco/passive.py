@@ -22,8 +22,8 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.mujoco import capi
+from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
 from auv_mujoco.mujoco.hydrodynamics import COEF_NAMES, DISTURBANCE, applied_force
-from auv_mujoco.mujoco.model import VehicleIds
 
 __all__ = ["CALLBACKS", "PassiveForces", "resolve_kind"]
 
@@ -39,7 +39,9 @@ def resolve_kind(kind: str) -> str:
 
 
 class PassiveForces:
-    """Applied terms (``coefficients``, laid out as ``COEF_NAMES``) for one mjData.
+    """Applied terms for one mjData: the planar vehicle's (``ids`` a
+    :class:`~.model.VehicleIds`, ``coefficients`` laid out as ``COEF_NAMES``) or the
+    6-DOF vehicle's (a :class:`~.vehicle6.Vehicle6Ids`, ``COEF6_NAMES``).
 
     ``kind="compiled"`` (or ``"auto"``) uses the callback of :mod:`capi` (no Python per
     stage); ``"python"`` calls the same law, :func:`applied_force`, from Python per stage
@@ -47,24 +49,30 @@ class PassiveForces:
     choice.
     """
 
-    def __init__(self, data: mujoco.MjData, ids: VehicleIds, coefficients: np.ndarray,
+    def __init__(self, data: mujoco.MjData, ids, coefficients: np.ndarray,
                  kind: str = "auto"):
         self.data = data
         self.ids = ids
         self.kind = resolve_kind(kind)
+        self.vehicle = capi.FREE if isinstance(ids.dof, int) else capi.PLANAR
+        names = COEF6_NAMES if self.vehicle == capi.FREE else COEF_NAMES
         self.coefficients = np.array(coefficients, dtype=np.float64)
-        if self.coefficients.shape != (len(COEF_NAMES),):
+        if self.coefficients.shape != (len(names),):
             raise ConfigError("coefficients", f"shape {self.coefficients.shape}",
-                              f"a vector of {len(COEF_NAMES)} ({', '.join(COEF_NAMES)})")
+                              f"a vector of {len(names)} ({', '.join(names)})")
         self.data_address = capi.address(data)
         qpos, qvel, qfrc = (int(a.ctypes.data) for a in (data.qpos, data.qvel,
                                                           data.qfrc_passive))
         f64 = data.qpos.itemsize
-        dx, dy, dyaw = ids.dof
-        self._pointers = (qpos + f64 * ids.qpos[2],
-                          qvel + f64 * dx, qvel + f64 * dy, qvel + f64 * dyaw,
-                          qfrc + f64 * dx, qfrc + f64 * dy, qfrc + f64 * dyaw,
-                          int(self.coefficients.ctypes.data))
+        coef = int(self.coefficients.ctypes.data)
+        if self.vehicle == capi.FREE:
+            self._pointers = (qpos + f64 * ids.qpos, qvel + f64 * ids.dof,
+                              qfrc + f64 * ids.dof, 0, 0, 0, 0, coef)
+        else:
+            dx, dy, dyaw = ids.dof
+            self._pointers = (qpos + f64 * ids.qpos[2],
+                              qvel + f64 * dx, qvel + f64 * dy, qvel + f64 * dyaw,
+                              qfrc + f64 * dx, qfrc + f64 * dy, qfrc + f64 * dyaw, coef)
         self._depth = 0
         self._session = None
         self._hook = capi.HOOK(self._python_hook) if self.kind == "python" else None
@@ -79,6 +87,11 @@ class PassiveForces:
         included) cannot cross MuJoCo's C frames, so it is kept for :meth:`_reraise`."""
         try:
             data = self.data
+            if self.vehicle == capi.FREE:
+                a, d = self.ids.qpos, self.ids.dof
+                applied_force6(self.coefficients, data.qpos[a: a + 7], data.qvel[d: d + 6],
+                               data.qfrc_passive[d: d + 6])
+                return
             ix, iy, iyaw = self.ids.dof
             qvel = data.qvel
             f = applied_force(self.coefficients, data.qpos[self.ids.qpos[2]],
@@ -104,7 +117,8 @@ class PassiveForces:
     def installed(self):
         """Context in which MuJoCo applies our terms to this mjData (re-entrant)."""
         if self._depth == 0:
-            session = capi.passive_hook(self.data_address, self, self._pointers, self._hook)
+            session = capi.passive_hook(self.data_address, self, self._pointers, self._hook,
+                                        self.vehicle)
             session.__enter__()
             self._session = session
         self._depth += 1

@@ -1,0 +1,131 @@
+"""The 6-DOF MuJoCo vehicle (``models/auv6.xml``): its elements and how its
+hydrodynamics reach MuJoCo (docs/six_dof.md).
+
+Frames: the free joint's ``qvel`` is (earth-frame velocity of the centre of gravity,
+body-frame angular velocity); ``nu = (R^T qvel[:3], qvel[3:])``. MuJoCo's inertia is
+the body's ``m`` and ``I`` plus armature: an isotropic ``m_ref - m`` on the three
+translations (they are earth axes) and the rotational added inertia ``-K_pdot``,
+``-M_qdot``, ``-N_rdot`` on the rotations (body axes). In ``table1`` mode the
+remaining anisotropic added mass is carried by scaling every body-frame force along
+axis i by ``s_i = m_ref / m_i`` (the motors' gears and the applied terms of
+:mod:`auv_mujoco.laws.hydro6`). A motor force acts on the thrust line through site
+``thruster``; since MuJoCo's moment of the scaled force ``s_i F`` is ``s_i r x F``, the
+motor's torque gear adds ``(1 - s_i) r x e_i`` so the moment stays ``r x F``. In
+``fluid`` mode MuJoCo's fluid model on geom ``hull`` gives the hydrodynamics.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+
+from auv_mujoco.laws.hydro6 import COEF6_NAMES, EXTRA_NAMES
+from auv_mujoco.laws.records import vehicle6
+from auv_mujoco.mujoco.hydrodynamics import FLUID, FluidMedium
+from auv_mujoco.mujoco.model import BODY_NAME, HULL_NAME, MODELS_DIR, THRUSTER_SITE, object_id
+from auv_mujoco.params import AUVParams
+
+__all__ = ["ACTUATOR6_NAMES", "DEFAULT_MODEL6", "HYDRODYNAMICS6", "VEHICLE6_MODEL",
+           "Vehicle6Ids", "configure6", "resolve_ids6", "table1_scales"]
+
+DEFAULT_MODEL6 = MODELS_DIR / "scene6.xml"
+VEHICLE6_MODEL = MODELS_DIR / "auv6.xml"
+JOINT6 = "free"
+BUOYANCY_SITE = "buoyancy"
+ACTUATOR6_NAMES = ("surge", "sway", "heave", "roll_moment", "pitch_moment", "yaw_moment")
+HYDRODYNAMICS6 = ("table1", "fluid")
+
+
+@dataclasses.dataclass(frozen=True)
+class Vehicle6Ids:
+    """Indices of the 6-DOF vehicle's elements: ``qpos``/``dof`` are the free joint's
+    first addresses in qpos (7 values) and qvel (6); ``actuators`` the six motors."""
+
+    body: int
+    hull: int
+    thruster: int
+    buoyancy: int
+    joint: int
+    qpos: int
+    dof: int
+    actuators: tuple[int, ...]
+    home_key: int
+
+
+def resolve_ids6(model: mujoco.MjModel, path="model") -> Vehicle6Ids:
+    """Resolve the 6-DOF vehicle's elements by name and check the joint is free."""
+    from auv_mujoco.errors import ConfigError
+
+    path = str(path)
+    obj = mujoco.mjtObj
+    joint = object_id(model, obj.mjOBJ_JOINT, JOINT6, path)
+    if model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+        raise ConfigError("model_path", path, f"joint {JOINT6!r} of type FREE")
+    return Vehicle6Ids(
+        body=object_id(model, obj.mjOBJ_BODY, BODY_NAME, path),
+        hull=object_id(model, obj.mjOBJ_GEOM, HULL_NAME, path),
+        thruster=object_id(model, obj.mjOBJ_SITE, THRUSTER_SITE, path),
+        buoyancy=object_id(model, obj.mjOBJ_SITE, BUOYANCY_SITE, path),
+        joint=joint, qpos=int(model.jnt_qposadr[joint]), dof=int(model.jnt_dofadr[joint]),
+        actuators=tuple(object_id(model, obj.mjOBJ_ACTUATOR, n, path)
+                        for n in ACTUATOR6_NAMES),
+        home_key=int(mujoco.mj_name2id(model, obj.mjOBJ_KEY, "home")))
+
+
+def table1_scales(params: AUVParams) -> tuple[float, tuple[float, float, float]]:
+    """``m_ref = min(m_u, m_v, m_w)`` [kg] and the force scales ``s_i = m_ref / m_i``."""
+    masses = (params.mass - params.X_udot, params.mass - params.Y_vdot,
+              params.mass - params.Z_wdot)
+    m_ref = min(masses)
+    return m_ref, tuple(m_ref / m for m in masses)
+
+
+def _set(model, ids: Vehicle6Ids, params: AUVParams, thrust_offset, *, m_ref, scales,
+         rotational_armature, medium: FluidMedium) -> None:
+    model.body_mass[ids.body] = params.mass
+    model.body_inertia[ids.body] = (params.inertia_x, params.inertia_y, params.inertia_z)
+    model.body_ipos[ids.body] = 0.0
+    d = ids.dof
+    model.dof_armature[d: d + 3] = m_ref - params.mass
+    model.dof_armature[d + 3: d + 6] = rotational_armature
+    model.dof_damping[d: d + 6] = 0.0
+    r = np.asarray(thrust_offset, dtype=float)
+    model.site_pos[ids.thruster] = r
+    model.site_pos[ids.buoyancy] = (0.0, 0.0, params.metacentric_height)
+    for i, a in enumerate(ids.actuators):
+        gear = np.zeros(6)
+        if i < 3:
+            axis = np.eye(3)[i]
+            gear[i] = scales[i]
+            gear[3:] = (1.0 - scales[i]) * np.cross(r, axis)
+        else:
+            gear[i] = 1.0
+        model.actuator_gear[a] = gear
+    model.opt.gravity[:] = (0.0, 0.0, -params.gravity)
+    model.opt.density = medium.density
+    model.opt.viscosity = medium.viscosity
+    model.opt.wind[:] = 0.0
+
+
+def configure6(mode: str, model, ids: Vehicle6Ids, params: AUVParams,
+               thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Write the 6-DOF vehicle into ``model`` for hydrodynamics ``mode`` (one of
+    :data:`HYDRODYNAMICS6`); return the applied terms' coefficients
+    (:data:`~auv_mujoco.laws.hydro6.COEF6_NAMES`)."""
+    if mode == "table1":
+        m_ref, scales = table1_scales(params)
+        _set(model, ids, params, thrust_offset, m_ref=m_ref, scales=scales,
+             rotational_armature=(-params.K_pdot, -params.M_qdot, -params.N_rdot),
+             medium=FluidMedium(0.0, 0.0))
+    else:
+        m_ref, scales = params.mass, (1.0, 1.0, 1.0)
+        _set(model, ids, params, thrust_offset, m_ref=m_ref, scales=scales,
+             rotational_armature=(0.0, 0.0, 0.0), medium=FLUID)
+    extra = {"m_ref": m_ref, "s_u": scales[0], "s_v": scales[1], "s_w": scales[2],
+             "table1": float(mode == "table1")}
+    coef = np.concatenate([vehicle6(params, thrust_offset),
+                           [float(extra.get(name, 0.0)) for name in EXTRA_NAMES]])
+    assert coef.shape == (len(COEF6_NAMES),)
+    return coef

@@ -1,0 +1,43 @@
+<!--
+  The water both scenes share (scene.xml, scene6.xml): a seabed, one light, cameras,
+  the paper's reference path and a mocap target marker. Lean for fast software
+  rendering: one light, no shadows, no meshes, small textures.
+-->
+<mujoco>
+  <statistic center="0 0 -1" extent="14"/>
+
+  <visual>
+    <!-- Off-screen buffer sized for 1280x720 video. -->
+    <global offwidth="1280" offheight="720" azimuth="-120" elevation="-30"/>
+    <quality shadowsize="0"/>
+    <headlight ambient="0.35 0.4 0.45" diffuse="0.4 0.4 0.4" specular="0.1 0.1 0.1"/>
+    <map znear="0.05" zfar="200" fogstart="2" fogend="8"/>
+    <rgba haze="0.05 0.25 0.35 1" fog="0.05 0.25 0.35 1"/>
+  </visual>
+
+  <asset>
+    <texture name="water" type="skybox" builtin="gradient" rgb1="0.1 0.45 0.6"
+             rgb2="0.01 0.08 0.15" width="64" height="64"/>
+    <texture name="sand" type="2d" builtin="checker" rgb1="0.55 0.5 0.38"
+             rgb2="0.5 0.45 0.34" width="128" height="128"/>
+    <material name="seabed" texture="sand" texrepeat="30 30" reflectance="0"/>
+    <material name="path" rgba="0.1 0.9 0.4 0.8"/>
+    <material name="target" rgba="1 0.2 0.2 0.7"/>
+  </asset>
+
+  <worldbody>
+    <light name="sun" directional="true" castshadow="false" pos="0 0 30" dir="0 0 -1"
+           diffuse="0.6 0.65 0.7" specular="0.1 0.1 0.1"/>
+    <geom name="seabed" type="plane" size="40 40 0.1" pos="0 0 -4" material="seabed"
+          contype="0" conaffinity="0"/>
+    <!-- The paper's path x_d = 8 sin(0.01 t), y_d = 10 sin(0.01 t): a segment. -->
+    <site name="reference_path" type="capsule" fromto="-8 -10 -0.3 8 10 -0.3" size="0.03"
+          material="path" group="2"/>
+    <!-- Moving reference point: set data.mocap_pos to eta_d when rendering. -->
+    <body name="target" mocap="true">
+      <site name="target" type="sphere" size="0.12" material="target" group="2"/>
+    </body>
+    <camera name="overview" pos="0 0 30" xyaxes="1 0 0 0 1 0" fovy="45"/>
+    <camera name="side" mode="targetbody" target="auv" pos="-6 -16 6"/>
+  </worldbody>
+</mujoco>
