@@ -18,8 +18,9 @@ import math
 import numpy as np
 
 __all__ = ["HF_CUTOFF_HZ", "STEADY_FROM_S", "compute_metrics", "deviation", "fft_length",
-           "hf_power_fraction", "hf_rms", "max_abs_error", "rms_difference", "rms_error_norm",
-           "steady_metrics", "total_variation_rate", "tracking_errors"]
+           "hf_power_fraction", "hf_rms", "max_abs_error", "out_of_plane_excursions",
+           "rms_difference", "rms_error_norm", "steady_metrics", "total_variation_rate",
+           "tracking_errors"]
 
 HF_CUTOFF_HZ = 5.0
 STEADY_FROM_S = 5.0  # [s] start of the steady-state window (at most half the run)
@@ -123,6 +124,17 @@ def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.n
     del scratch
     out["hf_power_fraction"] = hf_power_fraction(tau[:, :2], dt)
     return out
+
+
+def out_of_plane_excursions(t: np.ndarray, eta: np.ndarray, *,
+                            t_from: float = 0.0) -> dict[str, float]:
+    """A 6-DOF run's largest departure from the plane over the window ``t >= t_from``
+    (the whole run if no sample is that late, as :func:`compute_metrics`):
+    ``max_abs_z`` [m], ``max_abs_phi``, ``max_abs_theta`` [rad] of ``eta = (x, y, z,
+    phi, theta, psi)``, shape (N, 6)."""
+    window = eta[_window_start(t, t_from):]
+    return {f"max_abs_{name}": float(np.abs(window[:, i]).max())
+            for i, name in ((2, "z"), (3, "phi"), (4, "theta"))}
 
 
 def rms_error_norm(metrics: dict) -> float:

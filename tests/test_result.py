@@ -6,8 +6,14 @@ import numpy as np
 import pytest
 
 from auv_mujoco import ConfigError, Result, simulate
-from auv_mujoco.metrics import compute_metrics, fft_length, hf_power_fraction, total_variation_rate
-from auv_mujoco.result import CSV_COLUMNS
+from auv_mujoco.metrics import (
+    compute_metrics,
+    fft_length,
+    hf_power_fraction,
+    out_of_plane_excursions,
+    total_variation_rate,
+)
+from auv_mujoco.result import COLUMNS, CSV_COLUMNS
 
 REQUIRED = ("e_x_max", "e_x_min", "e_y_max", "e_y_min", "rms_e_x", "rms_e_y", "tv_tau_X",
             "tv_tau_Y", "hf_power_fraction", "wall_s")
@@ -37,7 +43,8 @@ def test_save_load_round_trip(short_run, tmp_path, fmt):
         import pyarrow.parquet as pq
 
         table = pq.read_table(tmp_path / "trajectory.parquet")
-        assert tuple(table.column_names) == CSV_COLUMNS and table.num_rows == short_run.t.size
+        stored = tuple(c for c in CSV_COLUMNS if c not in ("x_d", "y_d", "psi_d"))
+        assert tuple(table.column_names) == stored and table.num_rows == short_run.t.size
         np.testing.assert_array_equal(table.column("tau_X").to_numpy(), short_run.tau[:, 0])
     loaded = Result.load(tmp_path)
     for name in ("t", "eta", "nu", "eta_d", "tau"):
@@ -128,3 +135,173 @@ def test_metrics_window(short_run):
     full, late = short_run.metrics(), short_run.metrics(t_from=0.25)
     assert late["t_from"] == 0.25
     assert late["e_y_max"] <= full["e_y_max"]
+
+
+COLUMNS_6 = ("t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+             "x_d", "y_d", "psi_d", "tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N")
+FIELDS = ("t", "eta", "nu", "eta_d", "tau")
+
+
+def synthetic(dof: int, n: int = 2001, *, reference: bool = True, seed: int = 0) -> Result:
+    """A run of ``dof`` with noisy states (every low bit counts) and, if ``reference``,
+    the paper's path as simulate records it (so the file leaves eta_d out)."""
+    from auv_mujoco.reference import make_reference
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * 1e-3
+    eta_d = make_reference("paper").sample(t)
+    if not reference:
+        eta_d = eta_d + rng.normal(scale=1e-3, size=eta_d.shape)
+    eta = rng.normal(size=(n, dof)).cumsum(axis=0) * 1e-3
+    eta[:, [0, 1]] += eta_d[:, :2]
+    nu, tau = rng.normal(size=(n, dof)), rng.normal(scale=50.0, size=(n, dof))
+    meta = {"controller": "synthetic", "wall_s": 1.5,
+            "scenario": {"reference": "paper", "dof": dof, "dt": 1e-3}}
+    return Result(t=t, eta=eta, nu=nu, eta_d=eta_d, tau=tau, metadata=meta)
+
+
+def assert_bit_identical(a: Result, b: Result) -> None:
+    for name in FIELDS:
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.dtype == y.dtype == np.float64 and x.shape == y.shape, name
+        assert np.ascontiguousarray(x).tobytes() == np.ascontiguousarray(y).tobytes(), name
+
+
+def test_column_names_per_dof():
+    assert CSV_COLUMNS == COLUMNS[3] == ("t", "x", "y", "psi", "u", "v", "r", "x_d", "y_d",
+                                         "psi_d", "tau_X", "tau_Y", "tau_N")
+    assert COLUMNS[6] == COLUMNS_6
+    for dof in (3, 6):
+        r = synthetic(dof, n=11)
+        assert r.dof == dof and r.columns() == COLUMNS[dof]
+        assert r.table().shape == (11, len(COLUMNS[dof]))
+
+
+@pytest.mark.parametrize("dof", [3, 6])
+@pytest.mark.parametrize("fmt", ["parquet", "csv"])
+@pytest.mark.parametrize("reference", [True, False])
+def test_round_trip_is_bit_identical_and_rewrites_byte_identical(tmp_path, dof, fmt,
+                                                                 reference):
+    import pyarrow.parquet as pq
+
+    r = synthetic(dof, reference=reference)
+    name = "trajectory." + fmt
+    r.save(tmp_path / "a", format=fmt)
+    loaded = Result.load(tmp_path / "a")
+    assert_bit_identical(loaded, r)
+    assert loaded.dof == dof and loaded.metadata == r.metadata
+    loaded.save(tmp_path / "b", format=fmt)  # the loaded run writes the same bytes
+    r.save(tmp_path / "c", format=fmt)
+    for other in ("b", "c"):
+        for file in (name, "metrics.json", "metadata.json"):
+            assert (tmp_path / other / file).read_bytes() == (tmp_path / "a" / file).read_bytes()
+    if fmt == "csv":  # every column, as before
+        header = (tmp_path / "a" / name).read_text().splitlines()[0]
+        assert header == ",".join(COLUMNS[dof])
+        return
+    table = pq.read_table(tmp_path / "a" / name)  # one call reads it, columns named
+    info = json.loads(table.schema.metadata[b"auv_mujoco"])
+    assert info["columns"] == list(COLUMNS[dof]) and info["dof"] == dof
+    derived = ["x_d", "y_d", "psi_d"] if reference else []
+    assert info["derived"] == derived
+    assert table.column_names == [c for c in COLUMNS[dof] if c not in derived]
+    np.testing.assert_array_equal(table.column("tau_N").to_numpy(), r.tau[:, -1])
+    if reference:
+        assert info["eta_d"]["reference"] == "paper"
+        assert info["eta_d"]["params"] == {"amplitude_x": 8.0, "amplitude_y": 10.0,
+                                           "omega": 0.01}
+
+
+def test_simulated_run_leaves_the_reference_out(short_run, tmp_path):
+    import pyarrow.parquet as pq
+
+    short_run.save(tmp_path / "p")
+    short_run.save(tmp_path / "c", format="csv")
+    assert pq.read_table(tmp_path / "p" / "trajectory.parquet").column_names == [
+        "t", "x", "y", "psi", "u", "v", "r", "tau_X", "tau_Y", "tau_N"]
+    for d in ("p", "c"):
+        assert_bit_identical(Result.load(tmp_path / d), short_run)
+    # t is exactly simulate's grid (kept in the file all the same: it costs 0.3 %)
+    np.testing.assert_array_equal(short_run.t, np.arange(501) * 1e-3)
+
+
+def test_a_changed_reference_is_refused_not_returned(tmp_path):
+    import pyarrow.parquet as pq
+
+    synthetic(3).save(tmp_path)
+    path = tmp_path / "trajectory.parquet"
+    table = pq.read_table(path)
+    info = json.loads(table.schema.metadata[b"auv_mujoco"])
+    info["eta_d"]["params"]["omega"] = 0.02
+    meta = {b"auv_mujoco": json.dumps(info).encode()}
+    pq.write_table(table.replace_schema_metadata(meta), path)
+    with pytest.raises(ConfigError, match="bit for bit"):
+        Result.load(tmp_path)
+
+
+def test_files_without_schema_metadata_still_load(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    r = synthetic(3)
+    columns = {name: r.table()[:, i] for i, name in enumerate(CSV_COLUMNS)}
+    pq.write_table(pa.table(columns), tmp_path / "trajectory.parquet")  # as written before
+    assert_bit_identical(Result.load(tmp_path), r)
+    pq.write_table(pa.table({"t": r.t, "x": r.eta[:, 0]}), tmp_path / "trajectory.parquet")
+    with pytest.raises(ConfigError, match="columns t,x,y,psi"):
+        Result.load(tmp_path)
+
+
+def test_planar_views():
+    r3 = synthetic(3, n=50)
+    assert r3.planar_eta() is r3.eta and r3.planar_nu() is r3.nu and r3.planar_tau() is r3.tau
+    np.testing.assert_array_equal(r3.error, r3.eta_d - r3.eta)
+    r6 = synthetic(6, n=50)
+    np.testing.assert_array_equal(r6.planar_eta(), r6.eta[:, [0, 1, 5]])
+    np.testing.assert_array_equal(r6.planar_nu(), r6.nu[:, [0, 1, 5]])
+    np.testing.assert_array_equal(r6.planar_tau(), r6.tau[:, [0, 1, 5]])
+    np.testing.assert_array_equal(r6.error, r6.eta_d - r6.eta[:, [0, 1, 5]])
+
+
+@pytest.mark.parametrize("t_from", [0.0, 0.7, 99.0])
+def test_metrics_are_the_planar_metrics(t_from):
+    r3 = synthetic(3)
+    expected = compute_metrics(r3.t, r3.eta, r3.eta_d, r3.tau, t_from=t_from)
+    expected["wall_s"] = 1.5
+    assert r3.metrics(t_from) == expected  # bit for bit, nothing added
+    r6 = synthetic(6)
+    m = r6.metrics(t_from)
+    planar = compute_metrics(r6.t, r6.eta[:, [0, 1, 5]], r6.eta_d, r6.tau[:, [0, 1, 5]],
+                             t_from=t_from)
+    assert {k: m[k] for k in planar} == planar
+    window = r6.eta[r6.t >= t_from] if t_from < r6.t[-1] else r6.eta
+    assert (m["max_abs_z"], m["max_abs_phi"], m["max_abs_theta"]) == tuple(
+        float(np.abs(window[:, i]).max()) for i in (2, 3, 4))
+    assert set(m) == set(planar) | {"max_abs_z", "max_abs_phi", "max_abs_theta", "wall_s"}
+
+
+def test_out_of_plane_excursions_closed_form():
+    t = np.arange(0, 2.0 + 1e-9, 0.01)
+    eta = np.zeros((t.size, 6))
+    eta[:, 2], eta[:, 3], eta[:, 4] = -t, np.sin(np.pi * t), 0.1
+    eta[0, 4] = -5.0  # before the window
+    m = out_of_plane_excursions(t, eta, t_from=1.0)
+    assert m == pytest.approx({"max_abs_z": 2.0, "max_abs_phi": 1.0, "max_abs_theta": 0.1},
+                              abs=1e-3)
+    assert out_of_plane_excursions(t, eta)["max_abs_theta"] == 5.0
+
+
+def test_bad_widths_name_the_field():
+    good = synthetic(6, n=10)
+    fields = {name: getattr(good, name) for name in FIELDS}
+    cases = {"eta": np.zeros((10, 4)), "nu": np.zeros((10, 3)), "tau": np.zeros((10, 5)),
+             "eta_d": np.zeros((10, 6)), "t": np.zeros((10, 1))}
+    for name, bad in cases.items():
+        with pytest.raises(ConfigError, match=rf"Result\.{name}=.*is invalid"):
+            Result(**{**fields, name: bad})
+    with pytest.raises(ConfigError, match=r"Result\.tau=.*\(9, 3\)"):
+        Result(t=np.zeros(9), eta=np.zeros((9, 3)), nu=np.zeros((9, 3)),
+               eta_d=np.zeros((9, 3)), tau=np.zeros((9, 6)))
+    with pytest.raises(ConfigError, match=r"Result\.eta="):
+        Result(t=np.zeros(9), eta=np.zeros((8, 3)), nu=np.zeros((8, 3)),
+               eta_d=np.zeros((8, 3)), tau=np.zeros((8, 3)))
