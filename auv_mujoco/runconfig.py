@@ -36,7 +36,10 @@ SCHEMA = 1  # bump when the meaning of a stored record changes: it enters every 
 
 
 def freeze(value):
-    """Lists become tuples (recursively), so a value is hashable and compares by value."""
+    """Lists become tuples (recursively) and frozen dataclasses (a Current) their field
+    pairs, so a value is hashable, JSON-able and compares by value."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return pairs(dataclasses.asdict(value))
     if isinstance(value, (list, tuple)):
         return tuple(freeze(v) for v in value)
     return value

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from auv_mujoco.current import Current, as_current
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.reference import REFERENCES
 from auv_mujoco.validation import (
@@ -16,7 +17,10 @@ from auv_mujoco.validation import (
     check_vector,
 )
 
-__all__ = ["Scenario"]
+__all__ = ["DOFS", "MAX_THRUST_OFFSET", "Scenario"]
+
+DOFS = (3, 6)  # the planar vehicle and the vehicle free in six degrees of freedom
+MAX_THRUST_OFFSET = 1.0  # [m] per component: the hull is 1.5 m long, 0.5 m across
 
 MAX_STEPS = 50_000_000
 # duration / dt may miss a whole number by float rounding (100 / 0.001 = 100000.00000000001);
@@ -64,6 +68,13 @@ class Scenario:
     ``plant_perturbation`` relative changes of Table 1 parameters in the plant only
     (Eq. 8), as ``((field, change), ...)``; ``eta0`` and ``nu0`` the initial state;
     ``position_limit`` [m] and ``velocity_limit`` [m/s or rad/s] mark a runaway.
+
+    ``dof`` 3 (the paper's planar vehicle) or 6 (the vehicle free in six degrees of
+    freedom: ``eta0``, ``nu0`` take six values, or three read as the planar
+    (x, y, psi) and (u, v, r) with the rest zero); ``thrust_offset`` the thrust line's
+    point relative to the centre of gravity [m], each component in [-1, 1] (6-DOF
+    only); ``current`` None (still water) or a :class:`~auv_mujoco.current.Current`
+    (or a mapping of its fields).
     """
 
     duration: float = 100.0
@@ -76,6 +87,9 @@ class Scenario:
     nu0: tuple[float, float, float] = (0.0, 0.0, 0.0)
     position_limit: float = 1e4
     velocity_limit: float = 1e3
+    dof: int = 3
+    thrust_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    current: Current | None = None
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -92,8 +106,21 @@ class Scenario:
         set_(self, "noise_std", check_positive(p + "noise_std", self.noise_std, allow_zero=True))
         check_choice(p + "reference", self.reference, REFERENCES)
         set_(self, "plant_perturbation", _check_perturbation(self.plant_perturbation))
-        set_(self, "eta0", check_vector(p + "eta0", self.eta0, 3))
-        set_(self, "nu0", check_vector(p + "nu0", self.nu0, 3))
+        if self.dof not in DOFS:
+            raise ConfigError(p + "dof", self.dof, "3 (planar) or 6 (free)")
+        for name in ("eta0", "nu0"):
+            value = getattr(self, name)
+            n = 6 if self.dof == 6 and hasattr(value, "__len__") and len(value) != 3 else 3
+            set_(self, name, check_vector(p + name, value, n))
+        set_(self, "thrust_offset", check_vector(p + "thrust_offset", self.thrust_offset, 3))
+        for i, r in enumerate(self.thrust_offset):
+            if abs(r) > MAX_THRUST_OFFSET:
+                raise ConfigError(f"{p}thrust_offset[{i}]", r, "in [-1, 1] m")
+        if self.dof == 3 and any(self.thrust_offset):
+            raise ConfigError(p + "thrust_offset", self.thrust_offset,
+                              "(0, 0, 0) for dof=3 (a thrust line off the centre of "
+                              "gravity needs the 6-DOF vehicle: dof=6)")
+        set_(self, "current", as_current(self.current))
         set_(self, "position_limit", check_positive(p + "position_limit", self.position_limit))
         set_(self, "velocity_limit", check_positive(p + "velocity_limit", self.velocity_limit))
 
@@ -101,6 +128,16 @@ class Scenario:
     def n_steps(self) -> int:
         """Number of control steps, round(duration / dt)."""
         return max(1, int(math.floor(self.duration / self.dt + 0.5)))
+
+    def state0(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The initial ``(eta, nu)`` of ``dof`` values each (a planar start of a 6-DOF
+        run is placed in the plane z = 0, level)."""
+        if len(self.eta0) == self.dof and len(self.nu0) == self.dof:
+            return self.eta0, self.nu0
+
+        def lift(v):
+            return v if len(v) == 6 else (v[0], v[1], 0.0, 0.0, 0.0, v[2])
+        return lift(self.eta0), lift(self.nu0)
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:

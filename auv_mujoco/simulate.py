@@ -11,6 +11,8 @@ import numpy as np
 from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
+from auv_mujoco.controllers.six_dof import SixDof
+from auv_mujoco.current import current_sequence
 from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.noise import disturbance_sequence
@@ -32,13 +34,15 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     """Run one closed loop and return its :class:`Result`.
 
     ``controller`` is a registered name (``"fsmc"``, ``"hybrid"``, ``"pd"``), any
-    callable ``(t, eta, nu) -> tau``, or a :class:`~auv_mujoco.runconfig.RunConfig`
+    callable ``(t, eta, nu) -> tau`` (six values each with ``dof=6``), or a
+    :class:`~auv_mujoco.runconfig.RunConfig`
     (alone: ``simulate(config)`` runs the run it describes). ``engine`` is
     ``"analytic"`` or ``"mujoco"``.
     ``params`` are the nominal vehicle the controller knows; the plant uses them
     scaled by ``plant_perturbation``. Other keyword ``options`` are routed by name:
     :class:`ControllerGains` fields (``equivalent="paper"``...), :class:`Scenario`
-    fields (``reference``, ``plant_perturbation``, ``eta0``...) and engine options
+    fields (``reference``, ``plant_perturbation``, ``eta0``, ``dof``, ``thrust_offset``,
+    ``current``...) and engine options
     (``hydrodynamics="fluid"``...). ``compiled``: None (auto: the numba loop of
     :mod:`auv_mujoco.compiled` when it supports the case), True (required) or False
     (the pure-numpy reference loop).
@@ -55,6 +59,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     if isinstance(controller, str):
         ctrl = make_controller(controller, params, gains, reference, scenario.dt,
                                capacity=n_steps + 2)
+        if scenario.dof == 6:
+            ctrl = SixDof(ctrl)
         name = controller
     elif callable(controller):
         ctrl, name = controller, getattr(controller, "__name__", type(controller).__name__)
@@ -62,13 +68,17 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         raise ConfigError("controller", controller,
                           "a callable (t, eta, nu) -> tau or one of "
                           + ", ".join(map(repr, sorted(CONTROLLERS))))
-    plant_engine = make_engine(engine, plant, scenario.dt, **e_opts)
+    plant_engine = make_engine(engine, plant, scenario.dt, dof=scenario.dof,
+                               thrust_offset=scenario.thrust_offset,
+                               current=scenario.current is not None, **e_opts)
     E = disturbance_sequence(n_steps, scenario.noise_std, scenario.seed)
+    C = current_sequence(scenario.current, n_steps, scenario.dt, scenario.seed)
 
-    loop = _choose_loop(compiled, ctrl if isinstance(controller, str) else None, plant_engine)
+    loop = _choose_loop(compiled, ctrl if isinstance(controller, str) else None, plant_engine,
+                        C)
     clock = _Clock()
     with plant_engine.session():
-        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start)
+        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start, current=C)
     clock.stop()
 
     metadata = {
@@ -121,34 +131,39 @@ def _json_run(run: RunConfig) -> dict:
     return out
 
 
-def _choose_loop(compiled, ctrl, plant_engine):
+def _choose_loop(compiled, ctrl, plant_engine, current=None):
     """``run_compiled`` or ``_run_loop`` for ``compiled`` = None (auto), True or False."""
     if compiled is not None and not isinstance(compiled, bool):
         raise ConfigError("compiled", compiled, "None (auto), True or False")
-    reason = None if compiled is False else unsupported_reason(ctrl, plant_engine)
+    reason = None if compiled is False else unsupported_reason(ctrl, plant_engine, current)
     if compiled is True and reason is not None:
         raise ConfigError("compiled", compiled, f"a supported case: {reason}")
     return _run_loop if compiled is False or reason is not None else run_compiled
 
 
-def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
-    """The loop proper: measure, control, record, step (zero-order hold of tau and E);
-    ``ready()`` before the first step."""
-    n_steps, dt = scenario.n_steps, scenario.dt
+def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
+              current=None):
+    """The loop proper: measure, control, record, step (zero-order hold of tau, E and
+    the ``current`` (n_steps, 2) or None); ``ready()`` before the first step."""
+    n_steps, dt, dof = scenario.n_steps, scenario.dt, scenario.dof
     t = np.arange(n_steps + 1) * dt
-    eta = np.empty((n_steps + 1, 3))
-    nu = np.empty((n_steps + 1, 3))
-    tau = np.empty((n_steps + 1, 3))
+    eta = np.empty((n_steps + 1, dof))
+    nu = np.empty((n_steps + 1, dof))
+    tau = np.empty((n_steps + 1, dof))
     if hasattr(ctrl, "reset"):
         ctrl.reset()
-    plant_engine.reset(np.asarray(scenario.eta0), np.asarray(scenario.nu0))
+    eta0, nu0 = scenario.state0()
+    plant_engine.reset(np.asarray(eta0), np.asarray(nu0))
     if ready is not None:
         ready()
     for n in range(n_steps + 1):
         eta_n, nu_n = plant_engine.state()
         check_state(scenario, n, t[n], eta_n, nu_n)
-        tau_n = check_tau(n, t[n], ctrl(t[n], eta_n, nu_n))
+        tau_n = check_tau(n, t[n], ctrl(t[n], eta_n, nu_n), dof)
         eta[n], nu[n], tau[n] = eta_n, nu_n, tau_n
         if n < n_steps:
-            plant_engine.step(tau_n, E[n])
+            if current is None:
+                plant_engine.step(tau_n, E[n])
+            else:
+                plant_engine.step(tau_n, E[n], current[n])
     return t, eta, nu, tau

@@ -32,7 +32,8 @@ def _law(G, opts=None):
         g["DT"], g["ALPHA"], g["MU"], g["H_MU"], g["KS_X"], g["KS_Y"], g["K1_X"], g["K1_Y"],
         g["K2_X"], g["K2_Y"], g["K3_X"], g["K3_Y"], g["PHI"], 0.0, g["YAW_KP"], g["YAW_KD"],
         g["SAT_X"], g["SAT_Y"], g["SAT_N"], int(o[O_LAW]), int(o[O_SURFACE]),
-        int(o[O_EQUIV]), int(o[O_YAW]), int(o[O_SWITCH]), int(o[O_SATURATE]))
+        int(o[O_EQUIV]), int(o[O_YAW]), int(o[O_SWITCH]), int(o[O_SATURATE]),
+        0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the 6-DOF attitude regulator: unused here
 
 
 def _path(kind, RP):

@@ -110,8 +110,9 @@ def test_nesting_is_measured_without_recursion():
     ([["mass"], 0.1], "perturbation=[['mass'], 0.1] is invalid: expected a mapping "
                       "{parameter: relative change}"),
     ([(["mass"], 0.1)], "perturbation.['mass']=0.1 is invalid: expected a field of AUVParams: "
-                        "N_r, N_rdot, N_rr, X_u, X_udot, X_uu, Y_v, Y_vdot, Y_vv, inertia_z, "
-                        "mass"),
+                        "K_p, K_pdot, K_pp, M_q, M_qdot, M_qq, N_r, N_rdot, N_rr, X_u, X_udot, "
+                        "X_uu, Y_v, Y_vdot, Y_vv, Z_w, Z_wdot, Z_ww, buoyancy_ratio, gravity, "
+                        "inertia_x, inertia_y, inertia_z, mass, metacentric_height"),
 ])
 def test_perturbed_refuses_what_is_not_a_mapping_of_names(relative, message):
     with pytest.raises(ConfigError) as info:

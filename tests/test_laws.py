@@ -36,7 +36,7 @@ import numpy as np
 from auv_mujoco.laws.control import sliding_force
 from auv_mujoco.laws.records import LawParams, Vehicle
 p = Vehicle(215.0, 265.0, 80.0, 70.0, 100.0, 50.0, 100.0, 200.0, 100.0)
-law = LawParams(*([1.0] * 19), *([0] * 6))
+law = LawParams(*([1.0] * 19), *([0] * 7), *([1.0] * 6))
 x = np.array([0.0, 0.0, 0.3, 1.0, 0.5, 0.2])
 print(repr(sliding_force(x, p, law, 1.0, 2.0, 0.1, 0.2, 0.5, -0.5, 0.3, 0.4)),
       sum(sliding_force.stats.cache_hits.values()))

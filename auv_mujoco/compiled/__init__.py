@@ -21,9 +21,11 @@ from auv_mujoco.compiled.registry import available, loop_module, unsupported_rea
 __all__ = ["available", "run_compiled", "unsupported_reason"]
 
 
-def run_compiled(ctrl, plant_engine, scenario, E, ready=None):
+def run_compiled(ctrl, plant_engine, scenario, E, ready=None, current=None):
     """The closed loop of ``simulate._run_loop`` in compiled code: ``(t, eta, nu, tau)``.
     ``ready()`` is called once the kernel is compiled or loaded from numba's cache, just
     before the first step (so a run's timing leaves the warm-up out)."""
     loop = importlib.import_module(loop_module(plant_engine))  # imports numba when used
-    return loop.run_loop(ctrl, plant_engine, scenario, E, ready)
+    if current is None:
+        return loop.run_loop(ctrl, plant_engine, scenario, E, ready)
+    return loop.run_loop(ctrl, plant_engine, scenario, E, ready, current)

@@ -46,7 +46,8 @@ from auv_mujoco.laws.jit import kernel
 from auv_mujoco.mujoco import capi
 from auv_mujoco.scenario import Scenario
 
-__all__ = ["MujocoIO", "run_loop", "run_mujoco_steps"]
+__all__ = ["CLOCK_H", "CLOCK_NOW", "CLOCK_PREV", "MujocoIO", "check_block", "run_loop",
+           "run_mujoco_steps"]
 
 # Where the vehicle lives in MuJoCo: the C function, the structs (addresses), and the
 # indices of its coordinates, dofs, actuators and held disturbance E.
@@ -96,7 +97,7 @@ def _io(engine) -> MujocoIO:
                     *map(int, ids.actuators), DISTURBANCE.start)
 
 
-def _check_block(engine, clock, stepped: bool) -> None:
+def check_block(engine, clock, stepped: bool) -> None:
     """The engine's post-step check for a block's last step, and MuJoCo's clock intact."""
     if not stepped:
         return
@@ -130,7 +131,7 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
                                "the engine's check passed")
         if status != options.OK:
             raise_failed_check(status, bad, scenario, t, eta, nu, tau)
-        _check_block(plant_engine, clock, min(stop, n_steps) > n)
+        check_block(plant_engine, clock, min(stop, n_steps) > n)
 
     with plant_engine.session():
         run_block(0, 0)  # compile (or load from the cache) before the clock starts

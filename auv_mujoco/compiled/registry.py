@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib.util
 
 from auv_mujoco.controllers import FSMCController, HybridController, PDController
-from auv_mujoco.engines import ENGINES
+from auv_mujoco.controllers.six_dof import SixDof
+from auv_mujoco.engines import ENGINES, ENGINES6
 from auv_mujoco.fractional import FastGL
 from auv_mujoco.reference import CircleReference, SineReference
 
@@ -17,14 +18,16 @@ REFERENCES = (SineReference, CircleReference)
 # Engine name -> the module whose run_loop drives it (imported only when used). Only the
 # registered class itself qualifies (a subclass may change the plant).
 LOOPS = {"analytic": "auv_mujoco.compiled.loop", "mujoco": "auv_mujoco.compiled.mujoco_loop"}
+LOOP6 = "auv_mujoco.compiled.loop6"  # both engines of the 6-DOF vehicle
 
 
 def loop_module(plant_engine) -> str | None:
     """The compiled loop's module for ``plant_engine``, or None if it has none."""
     name = getattr(type(plant_engine), "name", None)
-    if name not in LOOPS or ENGINES.get(name) is not type(plant_engine):
+    registry = ENGINES6 if getattr(plant_engine, "dof", 3) == 6 else ENGINES
+    if name not in LOOPS or registry.get(name) is not type(plant_engine):
         return None
-    return LOOPS[name]
+    return LOOP6 if registry is ENGINES6 else LOOPS[name]
 
 
 def _mujoco_reason(engine) -> str | None:
@@ -42,16 +45,22 @@ def available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def unsupported_reason(ctrl, plant_engine) -> str | None:
-    """None if the compiled loop can run ``ctrl`` on ``plant_engine``, else why not."""
+def unsupported_reason(ctrl, plant_engine, current=None) -> str | None:
+    """None if the compiled loop can run ``ctrl`` on ``plant_engine`` (with the
+    ``current`` sequence or None), else why not."""
     if not available():
         return "numba is not installed"
+    if isinstance(ctrl, SixDof):
+        ctrl = ctrl.planar
+    elif getattr(plant_engine, "dof", 3) == 3 and current is not None:
+        return "a run with a current takes the pure loop on the planar vehicle"
     module = loop_module(plant_engine)
     if module is None:
         names = ", ".join(map(repr, LOOPS))
         return f"engine {getattr(plant_engine, 'name', plant_engine)!r} has no compiled " \
                f"kernel (only {names})"
-    if module == LOOPS["mujoco"] and (reason := _mujoco_reason(plant_engine)):
+    if getattr(plant_engine, "name", None) == "mujoco" and (
+            reason := _mujoco_reason(plant_engine)):
         return reason
     if type(ctrl) not in LAWS:
         names = ", ".join(sorted(cls.name for cls in LAWS))

@@ -8,6 +8,7 @@ import dataclasses
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.fractional.weights import check_order
 from auv_mujoco.laws.options import (  # the choices, defined once with the laws' codes
+    ATTITUDE_MODES,
     EQUIVALENT_FORMS,
     HYBRID_SIGNS,
     SURFACES,
@@ -44,6 +45,12 @@ class ControllerGains:
     at the paper's gains and h = 1 ms, for the layer to stop the switching; default 1);
     ``saturation`` None or (X, Y, N) limits [N, N, N m];
     ``memory_window`` None (full memory) or a number of past samples.
+
+    The 6-DOF vehicle's depth and attitude (the paper's laws act in the plane):
+    ``attitude`` "pd" (Z, K, M by PD toward z = 0, phi = theta = 0: ``depth_kp``
+    [N/m], ``depth_kd`` [N s/m], ``roll_kp``, ``pitch_kp`` [N m/rad], ``roll_kd``,
+    ``pitch_kd`` [N m s/rad]; defaults near critical damping of the default vehicle)
+    or "restoring" (Z = K = M = 0: buoyancy and the metacentric moment alone).
     """
 
     alpha: float = 10.0
@@ -62,6 +69,13 @@ class ControllerGains:
     boundary_layer: float = 1.0
     saturation: tuple[float, float, float] | None = None
     memory_window: int | None = None
+    attitude: str = "pd"
+    depth_kp: float = 265.0
+    depth_kd: float = 430.0
+    roll_kp: float = 50.0
+    roll_kd: float = 50.0
+    pitch_kp: float = 200.0
+    pitch_kd: float = 250.0
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -74,6 +88,9 @@ class ControllerGains:
                               ("hybrid_sign", HYBRID_SIGNS), ("yaw", YAW_MODES),
                               ("switching", SWITCHING)):
             set_(self, name, check_choice(p + name, getattr(self, name), choices))
+        set_(self, "attitude", check_choice(p + "attitude", self.attitude, ATTITUDE_MODES))
+        for name in ("depth_kp", "depth_kd", "roll_kp", "roll_kd", "pitch_kp", "pitch_kd"):
+            set_(self, name, check_positive(p + name, getattr(self, name), allow_zero=True))
         set_(self, "yaw_kp", check_positive(p + "yaw_kp", self.yaw_kp, allow_zero=True))
         set_(self, "yaw_kd", check_positive(p + "yaw_kd", self.yaw_kd, allow_zero=True))
         set_(self, "boundary_layer", check_positive(p + "boundary_layer", self.boundary_layer))

@@ -53,15 +53,12 @@ class AnalyticEngine6(Engine):
         q = law6.quaternion(*eta0[3:])
         self._x = np.array([*eta0[:3], *q, *law6.to_earth(law6.rotation(*q), *nu0[:3]),
                             *nu0[3:]])
-        self._psi = eta0[5]
+        self._s = np.zeros(12)
+        self._s[5] = eta0[5]
 
     def state(self):
-        x = self._x
-        phi, theta, psi = law6.euler(x[3], x[4], x[5], x[6])
-        self._psi = law6.unwrap(psi, self._psi)
-        u, v, w = law6.to_body(law6.rotation(x[3], x[4], x[5], x[6]), x[7], x[8], x[9])
-        return (np.array([x[0], x[1], x[2], phi, theta, self._psi]),
-                np.array([u, v, w, x[10], x[11], x[12]]))
+        law6.observe(self._x, 0, self._x, 7, self._s)
+        return self._s[:6].copy(), self._s[6:].copy()
 
     def step(self, tau, disturbance, current=None):
         f = self._f

@@ -17,7 +17,7 @@ import numpy as np
 from auv_mujoco.engines.base import register_engine6
 from auv_mujoco.engines.mujoco_engine import MujocoEngine
 from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
-from auv_mujoco.laws.vehicle6 import euler, quaternion, rotation, to_body, to_earth, unwrap
+from auv_mujoco.laws.vehicle6 import observe, quaternion, rotation, to_earth
 from auv_mujoco.mujoco.vehicle6 import DEFAULT_MODEL6, HYDRODYNAMICS6, configure6, resolve_ids6
 
 __all__ = ["MujocoEngine6"]
@@ -48,7 +48,7 @@ class MujocoEngine6(MujocoEngine):
         self._ctrl = self.data.ctrl[:6] if acts == tuple(range(6)) else None
         a, d = self.ids.qpos, self.ids.dof
         self._qpos, self._qvel = self.data.qpos[a: a + 7], self.data.qvel[d: d + 6]
-        self._psi = 0.0
+        self._s = np.zeros(12)  # (eta, nu); _s[5] the previous heading
 
     def reset(self, eta0, nu0) -> None:
         """Start from ``eta0 = (x, y, z, phi, theta, psi)`` and body ``nu0`` (6 each)."""
@@ -65,20 +65,22 @@ class MujocoEngine6(MujocoEngine):
         self._qpos[3:] = q
         self._qvel[:3] = to_earth(rotation(*q), *nu0[:3])
         self._qvel[3:] = nu0[3:]
-        self._psi = eta0[5]
+        self._s[5] = eta0[5]
         self.apply(np.zeros(6), (0.0, 0.0, 0.0), (0.0, 0.0))
         self.forward()
         self._t_prev = self.data.time
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """``(eta, nu)``: position and Euler angles (continuous psi), body velocity."""
-        q, w = self._qpos, self._qvel
-        phi, theta, psi = euler(q.item(3), q.item(4), q.item(5), q.item(6))
-        self._psi = psi = unwrap(psi, self._psi)
-        u, v, wz = to_body(rotation(q.item(3), q.item(4), q.item(5), q.item(6)),
-                           w.item(0), w.item(1), w.item(2))
-        return (np.array((q.item(0), q.item(1), q.item(2), phi, theta, psi)),
-                np.array((u, v, wz, w.item(3), w.item(4), w.item(5))))
+        observe(self.data.qpos, self.ids.qpos, self.data.qvel, self.ids.dof, self._s)
+        return self._s[:6].copy(), self._s[6:].copy()
+
+    def set_current(self, current) -> None:
+        """Hold the earth-frame current (c_x, c_y) [m/s]: the applied terms' input and
+        MuJoCo's ``wind`` (the fluid model's medium velocity; no effect in table1 mode,
+        whose medium has no density)."""
+        self._current[:] = current
+        self.model.opt.wind[:2] = current
 
     def metadata(self) -> dict:
         return {**super().metadata(), "dof": 6, "thrust_offset": list(self.thrust_offset)}

@@ -20,11 +20,23 @@ import math
 
 from auv_mujoco.laws.gl import gl_pending, gl_push
 from auv_mujoco.laws.jit import law
-from auv_mujoco.laws.options import CAPUTO, CONTINUOUS, DISCRETE, HOLD, OK, PD, SAT, STATE, TAU
+from auv_mujoco.laws.options import (
+    CAPUTO,
+    CONTINUOUS,
+    DISCRETE,
+    HOLD,
+    OK,
+    PD,
+    RESTORING,
+    SAT,
+    STATE,
+    TAU,
+)
 from auv_mujoco.laws.reference import reference_xy
 from auv_mujoco.laws.vehicle import earth_a0, state_ok, to_body
+from auv_mujoco.laws.vehicle6 import state_ok as state6_ok
 
-__all__ = ["a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
+__all__ = ["attitude_tau", "recorded_tau6", "a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
            "pd_tau", "recorded_tau", "sign", "sliding_force", "sliding_tau", "surface",
            "switching_force", "to_body", "tracking", "tau", "yaw_and_limits", "yaw_hold"]
 
@@ -220,3 +232,36 @@ def recorded_tau(n, t, x, lim, p, law, path, mem, op, op_paper, eta, nu, out):
     if not (math.isfinite(t_x) and math.isfinite(t_y) and math.isfinite(t_n)):
         return TAU, t_x, t_y, t_n
     return OK, t_x, t_y, t_n
+
+
+@law
+def attitude_tau(law, z, phi, theta, w, wp, wq):
+    """(Z, K, M) of the 6-DOF vehicle's depth and attitude regulator: PD toward z = 0,
+    phi = theta = 0 on the body heave, roll and pitch rates, or nothing
+    (``attitude = "restoring"``) [N, N m, N m]."""
+    if law.attitude == RESTORING:
+        return 0.0, 0.0, 0.0
+    return (-law.depth_kp * z - law.depth_kd * w, -law.roll_kp * phi - law.roll_kd * wp,
+            -law.pitch_kp * theta - law.pitch_kd * wq)
+
+
+@law
+def recorded_tau6(n, t, s, lim, p, law, path, mem, op, op_paper, eta, nu, out, xp):
+    """Row n of a 6-DOF compiled loop: record ``s`` = (eta, nu) (12), check it, compute
+    the planar law on (x, y, psi, u, v, r) (in the scratch ``xp``) and the depth and
+    attitude regulator, record tau (6) and check it. Returns ``(status, X, Y, Z, K, M,
+    N)`` as :func:`recorded_tau`."""
+    for i in range(6):
+        eta[n, i] = s[i]
+        nu[n, i] = s[6 + i]
+    if not state6_ok(s, lim):
+        return STATE, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    xp[0], xp[1], xp[2], xp[3], xp[4], xp[5] = s[0], s[1], s[5], s[6], s[7], s[11]
+    t_x, t_y, t_n = tau(n, t[n], xp, p, law, path, mem, op, op_paper)
+    t_z, t_k, t_m = attitude_tau(law, s[2], s[3], s[4], s[8], s[9], s[10])
+    out[n, 0], out[n, 1], out[n, 2], out[n, 3], out[n, 4], out[n, 5] = (
+        t_x, t_y, t_z, t_k, t_m, t_n)
+    for i in range(6):
+        if not math.isfinite(out[n, i]):
+            return TAU, t_x, t_y, t_z, t_k, t_m, t_n
+    return OK, t_x, t_y, t_z, t_k, t_m, t_n

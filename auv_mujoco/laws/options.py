@@ -3,7 +3,7 @@ the integer codes the compiled laws compare (a choice's index in its tuple)."""
 
 from __future__ import annotations
 
-__all__ = ["CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD", "HYBRID_SIGNS",
+__all__ = ["ATTITUDE_MODES", "RESTORING", "CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD", "HYBRID_SIGNS",
            "KINDS", "MUJOCO", "OK", "PD", "REFERENCE_KINDS", "SAT", "SINE", "STATE", "STATUS",
            "SURFACES", "SWITCHING", "TAU", "YAW_MODES", "code"]
 
@@ -11,6 +11,7 @@ SURFACES = ("rl", "caputo")
 EQUIVALENT_FORMS = ("discrete", "continuous", "paper")
 HYBRID_SIGNS = ("+", "paper")
 YAW_MODES = ("free", "hold")
+ATTITUDE_MODES = ("pd", "restoring")  # depth, roll and pitch of the 6-DOF vehicle
 SWITCHING = ("sign", "sat")
 KINDS = ("pd", "sliding")  # the law family of a controller
 REFERENCE_KINDS = ("sine", "circle")
@@ -26,6 +27,7 @@ def code(choices: tuple[str, ...], name: str) -> int:
 CAPUTO = code(SURFACES, "caputo")
 DISCRETE, CONTINUOUS = code(EQUIVALENT_FORMS, "discrete"), code(EQUIVALENT_FORMS, "continuous")
 HOLD = code(YAW_MODES, "hold")
+RESTORING = code(ATTITUDE_MODES, "restoring")
 SAT = code(SWITCHING, "sat")
 PD = code(KINDS, "pd")
 SINE = code(REFERENCE_KINDS, "sine")

@@ -8,6 +8,7 @@ from collections import namedtuple
 import numpy as np
 
 from auv_mujoco.laws.options import (
+    ATTITUDE_MODES,
     EQUIVALENT_FORMS,
     REFERENCE_KINDS,
     SURFACES,
@@ -29,7 +30,8 @@ PathParams = namedtuple("PathParams",
 LawParams = namedtuple("LawParams", [
     "dt", "alpha", "mu", "h_mu", "ks_x", "ks_y", "k1_x", "k1_y", "k2_x", "k2_y", "k3_x",
     "k3_y", "phi", "hybrid", "yaw_kp", "yaw_kd", "sat_x", "sat_y", "sat_n",
-    "kind", "surface", "equivalent", "yaw", "switching", "saturate"])
+    "kind", "surface", "equivalent", "yaw", "switching", "saturate",
+    "attitude", "depth_kp", "depth_kd", "roll_kp", "roll_kd", "pitch_kp", "pitch_kd"])
 # The closed loop's state limits [m, m/s and rad/s].
 Limits = namedtuple("Limits", "position velocity")
 # A Grünwald–Letnikov operator's arrays (fractional.FastGL's layout) and constants.
@@ -92,7 +94,9 @@ def law_params(gains, dt: float, *, kind: int, hybrid: float) -> LawParams:
         float(gains.yaw_kp), float(gains.yaw_kd), *map(float, sat),
         int(kind), code(SURFACES, gains.surface), code(EQUIVALENT_FORMS, gains.equivalent),
         code(YAW_MODES, gains.yaw), code(SWITCHING, gains.switching),
-        int(gains.saturation is not None))
+        int(gains.saturation is not None), code(ATTITUDE_MODES, gains.attitude),
+        *(float(getattr(gains, f"{axis}_{k}")) for axis in ("depth", "roll", "pitch")
+          for k in ("kp", "kd")))
 
 
 def limits(scenario) -> Limits:

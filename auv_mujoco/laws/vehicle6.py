@@ -39,8 +39,9 @@ import math
 
 from auv_mujoco.laws.jit import law
 
-__all__ = ["P6_NAMES", "euler", "forces", "quat_integrate", "quaternion", "rk4_step",
-           "rotation", "state_ok", "thrust_wrench", "to_body", "to_earth"]
+__all__ = ["P6_NAMES", "euler", "forces", "observe", "quat_integrate", "quaternion",
+           "rk4_step", "rotation", "state_ok", "thrust_wrench", "to_body", "to_earth",
+           "unwrap"]
 
 P6_NAMES = ("mass", "m_u", "m_v", "m_w", "m_p", "m_q", "m_r",
             "a_u", "a_v", "a_w", "I_x", "I_y", "I_z", "a_p", "a_q", "a_r",
@@ -215,15 +216,30 @@ def quaternion(phi, theta, psi):
 
 
 @law
-def state_ok(x, lim):
-    """|x|, |y|, |z| <= position limit and |nu_i| <= velocity limit (``x``: 13 floats)."""
+def observe(q, iq, v, iv, s):
+    """``s`` (12) = (eta, nu) of a free body: position ``q[iq:iq+3]``, quaternion
+    ``q[iq+3:iq+7]``, earth velocity ``v[iv:iv+3]``, body angular velocity
+    ``v[iv+3:iv+6]`` (the analytic state, or MuJoCo's qpos and qvel). The heading is
+    made continuous with the previous one, held in ``s[5]``."""
+    qw, qx, qy, qz = q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6]
+    phi, theta, psi = euler(qw, qx, qy, qz)
+    s[5] = unwrap(psi, s[5])
+    s[0], s[1], s[2], s[3], s[4] = q[iq], q[iq + 1], q[iq + 2], phi, theta
+    s[6], s[7], s[8] = to_body(rotation(qw, qx, qy, qz), v[iv], v[iv + 1], v[iv + 2])
+    s[9], s[10], s[11] = v[iv + 3], v[iv + 4], v[iv + 5]
+
+
+@law
+def state_ok(s, lim):
+    """|x|, |y|, |z| <= position limit, angles not NaN, |nu_i| <= velocity limit
+    (``s``: the 12 values of :func:`observe`)."""
     for i in range(3):
-        if not abs(x[i]) <= lim.position:
+        if not abs(s[i]) <= lim.position:
             return False
-    for i in range(3, 7):
-        if not abs(x[i]) <= 2.0:
+    for i in range(3, 6):
+        if not abs(s[i]) <= math.inf:
             return False
-    for i in range(7, 13):
-        if not abs(x[i]) <= lim.velocity:
+    for i in range(6, 12):
+        if not abs(s[i]) <= lim.velocity:
             return False
     return True
