@@ -25,7 +25,7 @@ SMALL = {"duration": 1.0, "population": 4, "workers": 0}
 
 
 def _study(spec: TuneSpec):
-    return optuna.load_study(study_name=spec.study_name, storage=spec.storage_url)
+    return optuna.load_study(study_name=spec.study_name, storage=open_storage(spec.storage_url))
 
 
 def _finished(study):
@@ -79,7 +79,7 @@ def test_same_sampler_seed_gives_the_same_trials(tmp_path):
     first = trials("a", 3)
     assert trials("b", 3) == first
     assert trials("c", 4) != first
-    assert trials("d", 3, f"journal:{tmp_path / 'd.journal'}") == first  # either storage
+    assert trials("d", 3, f"sqlite:///{tmp_path / 'd.db'}") == first  # either storage
 
 
 def test_failing_trials_are_recorded_with_their_reason(tmp_path):
@@ -127,10 +127,27 @@ def _complete_count(db: Path) -> int:
         return 0
 
 
+def test_default_storage_is_the_journal_and_an_older_sqlite_study_is_kept(tmp_path):
+    spec = TuneSpec(out=tmp_path / "new")
+    assert spec.storage_url == f"journal:{tmp_path / 'new' / 'study.journal'}"
+    (tmp_path / "old").mkdir()
+    (tmp_path / "old" / "study.db").write_bytes(b"")  # made when SQLite was the default
+    assert TuneSpec(out=tmp_path / "old").storage_url == \
+        f"sqlite:///{tmp_path / 'old' / 'study.db'}"
+    assert TuneSpec(out=tmp_path / "old", storage="journal:x.journal").storage_url == \
+        "journal:x.journal"
+
+
 def test_resume_after_sigkill_is_exact(tmp_path, capsys):
+    # on SQLite: a killed trial is found by Optuna's heartbeat (the journal's marks are
+    # tested below)
     out = tmp_path / "k"
-    spec = TuneSpec(trials=30, out=out, family="pd", duration=1.0, population=4)
-    proc = subprocess.Popen(_cli(out, 30), cwd=ROOT, stdout=subprocess.DEVNULL,
+    out.mkdir()
+    url = f"sqlite:///{out / 'study.db'}"
+    spec = TuneSpec(trials=30, out=out, family="pd", duration=1.0, population=4,
+                    storage=url)
+    proc = subprocess.Popen([*_cli(out, 30), "--storage", url], cwd=ROOT,
+                            stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, env=dict(os.environ))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
@@ -142,7 +159,7 @@ def test_resume_after_sigkill_is_exact(tmp_path, capsys):
     before = _finished(_study(spec))
     assert 5 <= len(before) < 30
     done = subprocess.run(_cli(out, 30), cwd=ROOT, capture_output=True, text=True,
-                          timeout=120)
+                          timeout=120)  # no --storage: the SQLite study already there
     assert done.returncode == 0, done.stderr
     after = _finished(_study(spec))
     assert len(after) == 30

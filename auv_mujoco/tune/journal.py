@@ -4,10 +4,10 @@
 :class:`LocalJournal` is the backend: one ``write`` per storage operation, under an
 ``flock``; it reads only what other processes appended since, and flushes the file to
 disk in the background within :data:`SYNC_S` of a trial finishing (at once when the
-study itself changes, and before a worker returns). A journal has no heartbeat: each worker holds an ``flock``
-on a mark file (:class:`WorkerMark`) listing the trials it runs, and
-:func:`reap_orphans` fails and re-queues a running trial whose worker no longer holds its
-mark (the process died), at once and with the same parameters.
+study itself changes, and before a worker returns). A journal has no heartbeat: each
+worker holds an ``flock`` on a mark file (:class:`WorkerMark`) listing the trials it
+runs, and :func:`reap_orphans` fails and re-queues a running trial whose worker no
+longer holds its mark (the process died), at once and with the same parameters.
 """
 
 from __future__ import annotations
