@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from auv_mujoco.engines.base import Engine, register_engine, register_engine6
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws import vehicle as law
 from auv_mujoco.laws import vehicle6 as law6
 from auv_mujoco.laws.records import vehicle, vehicle6
@@ -23,16 +24,37 @@ def rk4_step(params, x: np.ndarray, force: np.ndarray, h: float) -> np.ndarray:
 
 @register_engine("analytic")
 class AnalyticEngine(Engine):
-    """The model of Eqs. 1-7, exact up to RK4's O(h^4) truncation."""
+    """The model of Eqs. 1-7, exact up to RK4's O(h^4) truncation. In a current
+    (``current=True``) the plant is the 6-DOF model of :class:`AnalyticEngine6` held in
+    the plane (it stays there exactly: no out-of-plane force or moment arises), whose
+    relative-velocity equations reduce to Eq. 2 in still water."""
+
+    def __init__(self, params, dt, *, current: bool = False, **options):
+        super().__init__(params, dt, **options)
+        self._free = AnalyticEngine6(params, dt) if current else None
 
     def reset(self, eta0, nu0):
+        if self._free is not None:
+            e, n = [float(v) for v in eta0], [float(v) for v in nu0]
+            self._free.reset((e[0], e[1], 0.0, 0.0, 0.0, e[2]), (n[0], n[1], 0.0, 0.0, 0.0, n[2]))
+            return
         self._x = np.concatenate([np.asarray(eta0, float), np.asarray(nu0, float)])
         self._vehicle = vehicle(self.params)
 
     def state(self):
+        if self._free is not None:
+            eta, nu = self._free.state()
+            return eta[[0, 1, 5]], nu[[0, 1, 5]]
         return self._x[:3].copy(), self._x[3:].copy()
 
-    def step(self, tau, disturbance):
+    def step(self, tau, disturbance, current=None):
+        if self._free is not None:
+            self._free.step(np.array([tau[0], tau[1], 0.0, 0.0, 0.0, tau[2]]), disturbance,
+                            current)
+            return
+        if current is not None and (current[0] != 0.0 or current[1] != 0.0):
+            raise ConfigError("current", tuple(current),
+                              "still water for an engine built without a current")
         self._x = rk4_step(self._vehicle, self._x, tau + disturbance, self.dt)
 
 
@@ -42,7 +64,8 @@ class AnalyticEngine6(Engine):
 
     dof = 6
 
-    def __init__(self, params, dt, *, thrust_offset=(0.0, 0.0, 0.0), **options):
+    def __init__(self, params, dt, *, thrust_offset=(0.0, 0.0, 0.0), current=False,
+                 **options):
         super().__init__(params, dt, **options)
         self.thrust_offset = tuple(float(r) for r in thrust_offset)
         self._p = vehicle6(params, self.thrust_offset)

@@ -69,7 +69,8 @@ def make_engine(name: str, params: AUVParams, dt: float, *, dof: int = 3,
     the planar vehicle (``dof=3``) or the 6-DOF one (``dof=6``, thrust line through
     ``thrust_offset`` [m]). ``current``: whether the run has an ocean current."""
     if dof == 6:
-        return ENGINES6.lookup(name)(params, dt, thrust_offset=thrust_offset, **options)
+        return ENGINES6.lookup(name)(params, dt, thrust_offset=thrust_offset,
+                                     current=current, **options)
     engine = ENGINES.lookup(name)
     if current:
         options["current"] = True

@@ -31,9 +31,10 @@ class MujocoEngine6(MujocoEngine):
     default_model = DEFAULT_MODEL6
     hydrodynamics_modes = HYDRODYNAMICS6
 
-    def __init__(self, params, dt, *, thrust_offset=(0.0, 0.0, 0.0), **options):
+    def __init__(self, params, dt, *, thrust_offset=(0.0, 0.0, 0.0), current=False,
+                 **options):
         self.thrust_offset = tuple(float(r) for r in thrust_offset)
-        super().__init__(params, dt, **options)
+        super().__init__(params, dt, current=current, **options)
 
     def _configure(self, params) -> np.ndarray:
         self.ids = resolve_ids6(self.model, self.model_path)

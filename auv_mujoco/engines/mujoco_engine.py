@@ -26,7 +26,14 @@ from auv_mujoco.engines.base import Engine, register_engine
 from auv_mujoco.errors import ConfigError, DivergenceError
 from auv_mujoco.laws.vehicle import kinematics, to_body
 from auv_mujoco.mujoco import capi
-from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE, HYDRODYNAMICS, FluidHull, configure
+from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
+from auv_mujoco.mujoco.hydrodynamics import (
+    DISTURBANCE,
+    HYDRODYNAMICS,
+    FluidHull,
+    configure,
+    configure_table1_current,
+)
 from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
 from auv_mujoco.mujoco.passive import CALLBACKS, PassiveForces
 from auv_mujoco.validation import check_choice
@@ -62,8 +69,9 @@ class MujocoEngine(Engine):
     default_model = DEFAULT_MODEL
     hydrodynamics_modes = HYDRODYNAMICS
 
-    def __init__(self, params, dt, **options):
+    def __init__(self, params, dt, *, current: bool = False, **options):
         super().__init__(params, dt, **options)
+        self.with_current = bool(current)
         opts = {**_DEFAULTS, **options}
         self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"],
                                           self.hydrodynamics_modes)
@@ -83,7 +91,9 @@ class MujocoEngine(Engine):
         self.model.opt.integrator = INTEGRATORS[self.integrator]
         self.data = mujoco.MjData(self.model)
         mujoco.mj_setConst(self.model, self.data)
-        self.forces = PassiveForces(self.data, self.ids, coefficients, kind=passive)
+        self.forces = PassiveForces(self.data, self.ids, coefficients, kind=passive,
+                                    current=self.with_current and self.dof == 3
+                                    and self.hydrodynamics == "table1")
         self._views()
         self._t_prev = 0.0
         self._sessions = 0
@@ -95,11 +105,15 @@ class MujocoEngine(Engine):
         """Resolve the vehicle's elements (``self.ids``) and write ``params`` into the
         model; return the applied terms' coefficients."""
         self.ids = resolve_ids(self.model, self.model_path)
+        if self.with_current and self.hydrodynamics == "table1":
+            return configure_table1_current(self.model, self.ids, params)
         return configure(self.hydrodynamics, self.model, self.ids, params)
 
     def _views(self) -> None:
-        self._disturbance = self.forces.coefficients[DISTURBANCE]  # a view
-        self._current = None
+        coef = self.forces.coefficients
+        current = self.forces.vehicle == capi.PLANAR_CURRENT
+        self._disturbance = coef[DISTURBANCE6 if current else DISTURBANCE]  # views
+        self._current = coef[CURRENT6] if current else None
         acts = self.ids.actuators
         self._ctrl = (self.data.ctrl[: 3] if acts == (0, 1, 2) else None)
         self._qpos, self._qvel = self.data.qpos, self.data.qvel  # views, fixed buffers
@@ -158,9 +172,9 @@ class MujocoEngine(Engine):
         medium's velocity) for the fluid model, the applied terms' input otherwise."""
         if self.hydrodynamics == "fluid":
             self.model.opt.wind[:2] = current
-        elif self._current is not None:
+        if self._current is not None:
             self._current[:] = current
-        elif current[0] != 0.0 or current[1] != 0.0:
+        elif self.hydrodynamics != "fluid" and (current[0] != 0.0 or current[1] != 0.0):
             raise ConfigError("current", tuple(current),
                               "still water for an engine built without a current")
 

@@ -53,7 +53,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from auv_mujoco.laws.hydro import COEF_NAMES, applied_force
+from auv_mujoco.laws.hydro import COEF_NAMES, applied_force, applied_force_current
 from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
 
 __all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address", "c_call",
@@ -62,7 +62,8 @@ __all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicle
 
 CAPACITY = 256  # vehicles stepping at once in one process
 ROW = 11  # int64 per row: mjData address, 8 buffer addresses, a Python hook (or 0), vehicle
-PLANAR, FREE = 0, 1  # the vehicle of a row: planar joints (x, y, yaw) or a free joint
+# The vehicle of a row: planar joints (x, y, yaw), a free joint, planar in a current.
+PLANAR, FREE, PLANAR_CURRENT = 0, 1, 2
 # Row 0 is the header: [highest row index that may be in use, foreign C callback or 0].
 TABLE = np.zeros((CAPACITY + 1) * ROW, dtype=np.int64)
 HOOK = ctypes.CFUNCTYPE(None, ctypes.c_int64, ctypes.c_int64)  # void (*)(model, data)
@@ -95,7 +96,7 @@ def passive_hook(data_address: int, owner, pointers: tuple[int, ...], hook=None,
     ctypes function), that function. ``owner`` must own those buffers (and ``hook``);
     it is kept alive until the block ends."""
     hook_address = 0 if hook is None else int(ctypes.cast(hook, ctypes.c_void_p).value)
-    if len(pointers) != 8 or vehicle not in (PLANAR, FREE):
+    if len(pointers) != 8 or vehicle not in (PLANAR, FREE, PLANAR_CURRENT):
         raise ValueError("a passive row takes 8 buffer addresses and a known vehicle")
     with _lock:
         row = _claim_row(data_address, tuple(pointers) + (hook_address, vehicle), owner)
@@ -242,8 +243,12 @@ def _compiled():
         w_x = numba.carray(f64_at(table[b + 2]), 1)[0]
         w_y = numba.carray(f64_at(table[b + 3]), 1)[0]
         r = numba.carray(f64_at(table[b + 4]), 1)[0]
-        coef = numba.carray(f64_at(table[b + 8]), n_coef)
-        f_x, f_y, f_n = applied_force(coef, psi, w_x, w_y, r)
+        if table[b + 10] == 2:  # PLANAR_CURRENT
+            f_x, f_y, f_n = applied_force_current(numba.carray(f64_at(table[b + 8]), n_coef6),
+                                                  psi, w_x, w_y, r)
+        else:
+            f_x, f_y, f_n = applied_force(numba.carray(f64_at(table[b + 8]), n_coef),
+                                          psi, w_x, w_y, r)
         out_x = numba.carray(f64_at(table[b + 5]), 1)
         out_y = numba.carray(f64_at(table[b + 6]), 1)
         out_n = numba.carray(f64_at(table[b + 7]), 1)

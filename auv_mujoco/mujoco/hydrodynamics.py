@@ -30,7 +30,9 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from auv_mujoco.laws.hydro import COEF_NAMES, DISTURBANCE, applied_force
+from auv_mujoco.laws.hydro import COEF_NAMES, DISTURBANCE, applied_force, applied_force_current
+from auv_mujoco.laws.hydro6 import EXTRA_NAMES
+from auv_mujoco.laws.records import vehicle6
 from auv_mujoco.mujoco.model import VehicleIds
 from auv_mujoco.params import AUVParams
 from auv_mujoco.validation import check_vector
@@ -44,7 +46,9 @@ __all__ = [
     "FluidMedium",
     "Table1Split",
     "applied_force",
+    "applied_force_current",
     "configure",
+    "configure_table1_current",
     "table1_split",
 ]
 
@@ -157,6 +161,21 @@ def configure_fluid(model, ids, params: AUVParams) -> np.ndarray:
     coef = np.zeros(len(COEF_NAMES))
     coef[COEF_NAMES.index("s_u")] = coef[COEF_NAMES.index("s_v")] = 1.0
     return coef
+
+
+def configure_table1_current(model, ids, params: AUVParams) -> np.ndarray:
+    """``table1`` in a current: the inertia native as in :func:`configure_table1`, no
+    native damping (it would act on the absolute velocity); every hydrodynamic term is
+    applied by :func:`applied_force_current` with the relative velocity. Returns its
+    coefficients (laid out as ``COEF6_NAMES``; the current is held in them)."""
+    split = table1_split(params)
+    a = split.armature_xy
+    _set_vehicle(model, ids, params, armature=(a, a, split.armature_yaw),
+                 damping=(0.0, 0.0, 0.0), dampingpoly_yaw=0.0, gear=split.gear,
+                 medium=FluidMedium(0.0, 0.0))
+    extra = {"m_ref": split.m_ref, "s_u": split.gear[0], "s_v": split.gear[1], "s_w": 1.0,
+             "table1": 1.0}
+    return np.concatenate([vehicle6(params), [extra.get(n, 0.0) for n in EXTRA_NAMES]])
 
 
 HYDRODYNAMICS = {"table1": configure_table1, "fluid": configure_fluid}

@@ -23,7 +23,12 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.mujoco import capi
 from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
-from auv_mujoco.mujoco.hydrodynamics import COEF_NAMES, DISTURBANCE, applied_force
+from auv_mujoco.mujoco.hydrodynamics import (
+    COEF_NAMES,
+    DISTURBANCE,
+    applied_force,
+    applied_force_current,
+)
 
 __all__ = ["CALLBACKS", "PassiveForces", "resolve_kind"]
 
@@ -50,12 +55,13 @@ class PassiveForces:
     """
 
     def __init__(self, data: mujoco.MjData, ids, coefficients: np.ndarray,
-                 kind: str = "auto"):
+                 kind: str = "auto", current: bool = False):
         self.data = data
         self.ids = ids
         self.kind = resolve_kind(kind)
-        self.vehicle = capi.FREE if isinstance(ids.dof, int) else capi.PLANAR
-        names = COEF6_NAMES if self.vehicle == capi.FREE else COEF_NAMES
+        self.vehicle = (capi.FREE if isinstance(ids.dof, int) else
+                        capi.PLANAR_CURRENT if current else capi.PLANAR)
+        names = COEF_NAMES if self.vehicle == capi.PLANAR else COEF6_NAMES
         self.coefficients = np.array(coefficients, dtype=np.float64)
         if self.coefficients.shape != (len(names),):
             raise ConfigError("coefficients", f"shape {self.coefficients.shape}",
@@ -94,8 +100,9 @@ class PassiveForces:
                 return
             ix, iy, iyaw = self.ids.dof
             qvel = data.qvel
-            f = applied_force(self.coefficients, data.qpos[self.ids.qpos[2]],
-                              qvel[ix], qvel[iy], qvel[iyaw])
+            law = applied_force if self.vehicle == capi.PLANAR else applied_force_current
+            f = law(self.coefficients, data.qpos[self.ids.qpos[2]], qvel[ix], qvel[iy],
+                    qvel[iyaw])
             data.qfrc_passive[ix] += f[0]
             data.qfrc_passive[iy] += f[1]
             data.qfrc_passive[iyaw] += f[2]
