@@ -1,7 +1,8 @@
 """Suite throughput: ``env.step`` against raw physics steps on the same model.
 
 Rows, all measured in this one run, interleaved over ``--repeat`` rounds (best round of
-each kept; on a shared machine only ratios within one run mean anything). Rates are in
+each kept; on a shared machine only ratios within one run mean anything; ``vs raw`` is
+against the planar ``raw mj_step`` row). Rates are in
 *physics* steps per second (1 ms each) so rows compare directly; an ``env.step`` is
 ``n_sub`` of them (default control step 10 ms -> 10).
 
@@ -12,6 +13,8 @@ each kept; on a shared machine only ratios within one run mean anything). Rates 
 * ``env.step (zero action)``: the whole dm_control step: action mapping, physics,
   reward, observation dict, marker.
 * ``env.step + hybrid policy``: with :class:`ControllerPolicy` computing the action.
+* ``depth_track ...``: the same three rows (raw, env.step, env.step + hybrid policy)
+  on the 6-DOF vehicle (``models/scene6.xml``, free joint, six motors).
 
     python benchmarks/bench_suite.py [--control-timestep 0.01] [--seconds 20] [--repeat 3]
     python benchmarks/bench_suite.py --rewards    # mean reward per task and policy
@@ -38,7 +41,7 @@ def raw_steps(env, n: int) -> float:
     """Seconds per physics step of bare mj_step with the callback installed once."""
     env.reset()
     model, data = env.physics.model.ptr, env.physics.data.ptr
-    data.ctrl[:] = (10.0, 5.0, 1.0)
+    data.ctrl[:] = 0.002 * env.task.limits.as_array()
     with env.physics.passive_forces().installed():
         start = time.perf_counter()
         for _ in range(n):
@@ -48,7 +51,7 @@ def raw_steps(env, n: int) -> float:
 
 def physics_steps(env, n: int, n_sub: int) -> float:
     env.reset()
-    env.physics.set_control((10.0, 5.0, 1.0))
+    env.physics.set_control(0.002 * env.task.limits.as_array())
     start = time.perf_counter()
     for _ in range(n // n_sub):
         env.physics.step(n_sub)
@@ -57,7 +60,7 @@ def physics_steps(env, n: int, n_sub: int) -> float:
 
 def env_steps(env, n: int, n_sub: int, policy=None) -> float:
     time_step = env.reset()
-    action = np.full(3, 0.01)
+    action = np.full(env.action_spec().shape, 0.01)
     start = time.perf_counter()
     for _ in range(n // n_sub):
         time_step = env.step(action if policy is None else policy(time_step))
@@ -66,14 +69,20 @@ def env_steps(env, n: int, n_sub: int, policy=None) -> float:
 
 def throughput(control_timestep: float, seconds: float, repeat: int) -> None:
     env = _env(control_timestep, seconds + 1.0)
+    env6 = _env(control_timestep, seconds + 1.0, "depth_track")
     n_sub = int(round(control_timestep / env.physics.timestep()))
     n = int(round(seconds / env.physics.timestep()))
     rows = {"raw mj_step": lambda: raw_steps(env, n),
             f"Physics.step({n_sub})": lambda: physics_steps(env, n, n_sub),
             "env.step (zero action)": lambda: env_steps(env, n, n_sub),
             "env.step + hybrid policy": lambda: env_steps(env, n, n_sub,
-                                                          ControllerPolicy(env, "hybrid"))}
-    raw_steps(env, 100)  # compile the callback outside the timings
+                                                          ControllerPolicy(env, "hybrid")),
+            "depth_track raw mj_step": lambda: raw_steps(env6, n),
+            "depth_track env.step": lambda: env_steps(env6, n, n_sub),
+            "depth_track env.step+hybrid": lambda: env_steps(env6, n, n_sub,
+                                                             ControllerPolicy(env6, "hybrid"))}
+    raw_steps(env, 100)  # compile the callbacks outside the timings
+    raw_steps(env6, 100)
     best = {name: np.inf for name in rows}
     for _ in range(repeat):
         for name, run in rows.items():
@@ -99,8 +108,9 @@ def reward_table(control_timestep: float, seconds: float, seeds: int) -> None:
             for seed in range(seeds):
                 env = _env(control_timestep, seconds, task, seed)
                 rng = np.random.default_rng(seed)
-                policy = ((lambda ts, rng=rng: rng.uniform(-1, 1, 3)) if name == "random"
-                          else ControllerPolicy(env, name))
+                shape = env.action_spec().shape
+                policy = ((lambda ts, rng=rng, shape=shape: rng.uniform(-1, 1, shape))
+                          if name == "random" else ControllerPolicy(env, name))
                 scores.append(run_episode(env, policy)["reward"].mean())
             means.append(np.mean(scores))
         print(f"{task:16s}" + "".join(f"{m:9.3f}" for m in means))

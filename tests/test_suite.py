@@ -57,7 +57,9 @@ def _trajectory(env, policy, episodes=2):
 def test_all_tasks_are_registered():
     from dm_control.rl import control
 
-    assert TASKS == ("track_lissajous", "track_noise", "track_circle", "station_keep")
+    assert TASKS == ("track_lissajous", "track_noise", "track_circle", "station_keep",
+                     "depth_track")
+    assert suite.TASKS_BY_TAG["six_dof"] == ("depth_track",)
     assert set(suite.TASKS_BY_TAG["benchmarking"]) == set(TASKS)
     for task in TASKS:
         assert isinstance(suite.load(task), control.Environment)
@@ -67,7 +69,7 @@ def test_all_tasks_are_registered():
 def test_specs_conform_and_rewards_are_bounded(task):
     env = _load(task, time_limit=1.0)
     action_spec = env.action_spec()
-    assert action_spec.shape == (3,)
+    assert action_spec.shape == ((6,) if task == "depth_track" else (3,))
     np.testing.assert_array_equal(action_spec.minimum, -1.0)
     np.testing.assert_array_equal(action_spec.maximum, 1.0)
     obs_spec = env.observation_spec()

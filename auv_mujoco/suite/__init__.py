@@ -1,8 +1,10 @@
 """dm_control task suite for the AUV: ``load(task_name)`` -> ``control.Environment``.
 
 Tasks (``ALL_TASKS``): ``track_lissajous`` (the paper's path), ``track_noise`` (with
-the Eq. 33 disturbance), ``track_circle``, ``station_keep``. ``task_kwargs`` go to the
-task factory (``random``, ``time_limit`` [s], ``noise_std`` for ``track_noise``);
+the Eq. 33 disturbance), ``track_circle``, ``station_keep``, and ``depth_track`` (the
+vehicle free in six degrees of freedom on the paper's path, holding depth and level
+attitude). ``task_kwargs`` go to the task factory (``random``, ``time_limit`` [s],
+``noise_std`` for ``track_noise``, ``depth_offset``, ``tilt_offset`` for ``depth_track``);
 ``environment_kwargs`` to ``control.Environment`` (``control_timestep`` [s], default
 0.01, a whole number of 1 ms physics steps; ``flat_observation``...). ``policy`` runs
 the study's controllers as dm_env policies. See ``README.md`` beside this file for
@@ -23,7 +25,12 @@ glenv.configure()  # before dm_control's first import: it reads MUJOCO_GL then
 
 from auv_mujoco.errors import ConfigError  # noqa: E402
 from auv_mujoco.suite import auv  # noqa: E402
-from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD, THRUST_LIMITS  # noqa: E402
+from auv_mujoco.suite.common import (  # noqa: E402
+    CONTROL_TIMESTEP,
+    REWARD,
+    THRUST_LIMITS,
+    THRUST_LIMITS6,
+)
 from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
 
 __all__ = [
@@ -33,6 +40,7 @@ __all__ = [
     "REWARD",
     "TASKS_BY_TAG",
     "THRUST_LIMITS",
+    "THRUST_LIMITS6",
     "ControllerPolicy",
     "load",
 ]
@@ -40,7 +48,7 @@ __all__ = [
 DOMAIN = "auv"
 ALL_TASKS = tuple(auv.SUITE)
 TASKS_BY_TAG = {tag: tuple(auv.SUITE.tagged(tag)) for tag in ("benchmarking", "tracking",
-                                                              "station")}
+                                                              "station", "six_dof")}
 
 
 def load(task_name: str, task_kwargs: dict | None = None,

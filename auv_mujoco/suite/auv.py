@@ -1,4 +1,5 @@
-"""AUV domain: the paper's planar AUV (Table 1) as a dm_control suite domain.
+"""AUV domain: the paper's planar AUV (Table 1) as a dm_control suite domain, and the
+AUV free in six degrees of freedom (``depth_track``; :mod:`auv_mujoco.suite.auv6`).
 
 Reads like dm_control's ``cartpole.py``: the model, the task factories, a ``Physics``
 with named accessors, the ``Task`` classes. The model is ``models/scene.xml`` with the
@@ -19,35 +20,36 @@ import math
 
 import mujoco as mj
 import numpy as np
-from dm_control import mujoco
-from dm_control.mujoco import wrapper
 from dm_control.utils import containers
 
 from auv_mujoco.dynamics import R_matrix, wrap_angle
-from auv_mujoco.mujoco import DEFAULT_MODEL, PassiveForces, load_model, resolve_ids
-from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE, configure
+from auv_mujoco.mujoco import DEFAULT_MODEL, load_model, resolve_ids
+from auv_mujoco.mujoco.hydrodynamics import configure
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import CircleReference, SineReference
+from auv_mujoco.suite.auv6 import TIME_LIMIT6, DepthTrack, Physics6
 from auv_mujoco.suite.common import (
     REWARD,
     THRUST_LIMITS,
     AUVTask,
     HoldReference,
+    PassivePhysics,
     Table1Terms,
     ThrustLimits,
     check_noise,
+    limit_actuators,
     make_environment,
 )
 from auv_mujoco.validation import check_positive
 
-__all__ = ["SUITE", "TIME_LIMITS", "Physics", "StationKeep", "Track", "TrackDisturbed",
-           "get_model"]
+__all__ = ["SUITE", "TIME_LIMITS", "DepthTrack", "Physics", "Physics6", "StationKeep",
+           "Track", "TrackDisturbed", "get_model"]
 
 # Per-task default time limits [s]: the paper's 100 s run, one lap of the circle.
 TIME_LIMITS = {"track_lissajous": 100.0, "track_noise": 100.0,
-               "track_circle": 2.0 * math.pi / CircleReference().omega, "station_keep": 20.0}
-_TARGET = "target"  # mocap body of models/scene.xml marking the reference
+               "track_circle": 2.0 * math.pi / CircleReference().omega, "station_keep": 20.0,
+               "depth_track": TIME_LIMIT6}
 SUITE = containers.TaggedTasks()
 
 
@@ -58,9 +60,7 @@ def get_model(params: AUVParams | None = None,
     model = load_model(DEFAULT_MODEL)
     ids = resolve_ids(model, DEFAULT_MODEL)
     coefficients = configure("table1", model, ids, AUVParams() if params is None else params)
-    for actuator, limit in zip(ids.actuators, limits.as_array(), strict=True):
-        model.actuator_ctrllimited[actuator] = True
-        model.actuator_ctrlrange[actuator] = (-limit, limit)
+    limit_actuators(model, ids.actuators, limits)
     return model, Table1Terms(ids=ids, coefficients=coefficients)
 
 
@@ -97,64 +97,36 @@ def station_keep(time_limit=TIME_LIMITS["station_keep"], random=None, thrust_lim
                         environment_kwargs)
 
 
+@SUITE.add("benchmarking", "tracking", "six_dof", "no_reward_visualization")
+def depth_track(time_limit=TIME_LIMITS["depth_track"], random=None, thrust_limits=None,
+                depth_offset=0.5, tilt_offset=0.1, environment_kwargs=None):
+    """The 6-DOF vehicle on the paper's path, holding z = 0 and level attitude, from a
+    random depth (+-depth_offset [m]) and roll and pitch (+-tilt_offset [rad])."""
+    task = DepthTrack(SineReference(), random=random, limits=thrust_limits,
+                      depth_offset=depth_offset, tilt_offset=tilt_offset)
+    return make_environment(Physics6.from_table1(limits=task.limits), task, time_limit,
+                            environment_kwargs)
+
+
 def _environment(task, time_limit, environment_kwargs):
     physics = Physics.from_table1(limits=task.limits)
     return make_environment(physics, task, time_limit, environment_kwargs)
 
 
-class Physics(mujoco.Physics):
-    """The AUV: dm_control physics whose steps and forwards carry the table1 terms.
+class Physics(PassivePhysics):
+    """The planar AUV: dm_control physics whose steps and forwards carry the table1
+    terms (:class:`~auv_mujoco.suite.common.PassivePhysics`).
 
-    Build it with :meth:`from_table1`. The applied terms' callback is installed around
-    each ``step``/``forward`` and the previous ``mjcb_passive`` restored after.
+    Build it with :meth:`from_table1`.
     """
-
-    _terms: Table1Terms | None = None
-    _forces: PassiveForces | None = None
 
     @classmethod
     def from_table1(cls, params: AUVParams | None = None,
                     limits: ThrustLimits = THRUST_LIMITS) -> Physics:
-        model, terms = get_model(params, limits)
-        physics = cls.from_model(wrapper.MjModel(model))
-        physics._attach(terms)
-        mj.mj_setConst(physics.model.ptr, physics.data.ptr)
-        physics.after_reset()
-        return physics
+        return cls.from_terms(*get_model(params, limits))
 
-    def _attach(self, terms: Table1Terms) -> None:
-        """Keep the table1 terms and the addresses resolved by name once."""
-        self._terms, self._forces = terms, None
-        self._qpos, self._dof = list(terms.ids.qpos), list(terms.ids.dof)
-        self._actuators = list(terms.ids.actuators)
-        target = mj.mj_name2id(self.model.ptr, mj.mjtObj.mjOBJ_BODY, _TARGET)
-        self._mocap = int(self.model.body_mocapid[target]) if target >= 0 else -1
-
-    def copy(self, share_model=False):
-        new = super().copy(share_model=share_model)
-        new._attach(self._terms)
-        new.after_reset()
-        return new
-
-    def passive_forces(self) -> PassiveForces:
-        """The table1 applied terms bound to this physics' current mjData."""
-        if self._terms is None:
-            raise RuntimeError("AUV Physics without Table 1 terms: build it with "
-                               "Physics.from_table1()")
-        if self._forces is None or self._forces.data is not self.data.ptr:
-            self._forces = PassiveForces(self.data.ptr, self._terms.ids,
-                                         self._terms.coefficients)
-        return self._forces
-
-    def step(self, nstep: int = 1) -> None:
-        with self.passive_forces().installed():
-            super().step(nstep)
-
-    def forward(self) -> None:
-        if self._terms is None:  # only while dm_control's constructor runs
-            return super().forward()
-        with self.passive_forces().installed():
-            super().forward()
+    def _bind(self, ids) -> None:
+        self._qpos, self._dof = list(ids.qpos), list(ids.dof)
 
     def pose(self) -> np.ndarray:
         """eta = (x, y, psi), earth frame [m, m, rad] (joints x, y, yaw)."""
@@ -173,26 +145,10 @@ class Physics(mujoco.Physics):
         """nu = R(psi)^T qvel = (u, v, r), body frame [m/s, m/s, rad/s] (Eq. 1)."""
         return R_matrix(self.heading()).T @ self.data.qvel[self._dof]
 
-    def thrust(self) -> np.ndarray:
-        """Commanded tau = (X, Y, N), body frame [N, N, N m] (surge, sway, yaw_moment)."""
-        return self.data.ctrl[self._actuators]
-
-    def disturbance(self) -> np.ndarray:
-        """Held Eq. 33 disturbance E, body frame [N, N, N m]."""
-        return self.passive_forces().coefficients[DISTURBANCE].copy()
-
-    def set_disturbance(self, disturbance) -> None:
-        self.passive_forces().set_disturbance(disturbance)
-
     def set_state(self, eta, nu) -> None:
         """Pose ``eta`` (earth frame) and body velocity ``nu``: qvel = R(psi) nu."""
         self.data.qpos[self._qpos] = eta
         self.data.qvel[self._dof] = R_matrix(eta[2]) @ np.asarray(nu, dtype=float)
-
-    def move_target(self, eta_d) -> None:
-        """Put the scene's mocap marker at the reference point (visual only)."""
-        if self._mocap >= 0:
-            self.data.mocap_pos[self._mocap, :2] = eta_d[:2]
 
 
 class Track(AUVTask):

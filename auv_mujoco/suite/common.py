@@ -1,5 +1,5 @@
 """Pieces the AUV domain shares: thrust limits, reward shape, timing, a fixed reference,
-the tasks' common base.
+the physics and task bases of the planar and the 6-DOF vehicle.
 
 Every number is a named field with its unit. Timing belongs to the environment: the
 control step must be a whole number of physics steps (:func:`control_steps`).
@@ -11,14 +11,19 @@ import dataclasses
 import inspect
 import math
 
+import mujoco as mj
 import numpy as np
+from dm_control import mujoco
+from dm_control.mujoco import wrapper
 from dm_control.rl import control
 from dm_control.suite import base
 from dm_control.utils import rewards
 from dm_env import specs
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco import VehicleIds
+from auv_mujoco.mujoco import PassiveForces, VehicleIds
+from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
+from auv_mujoco.mujoco.vehicle6 import Vehicle6Ids
 from auv_mujoco.reference import Reference
 from auv_mujoco.validation import check_finite, check_int, check_positive, check_vector
 
@@ -27,13 +32,17 @@ __all__ = [
     "CONTROL_TIMESTEP",
     "REWARD",
     "THRUST_LIMITS",
+    "THRUST_LIMITS6",
     "HoldReference",
+    "PassivePhysics",
     "RewardShape",
     "Table1Terms",
     "ThrustLimits",
+    "ThrustLimits6",
     "check_action",
     "check_noise",
     "control_steps",
+    "limit_actuators",
     "make_environment",
     "thrust_limits",
 ]
@@ -42,8 +51,24 @@ CONTROL_TIMESTEP = 0.01  # [s] default: 10 physics steps of models/auv.xml's 1 m
 _ENV_KWARGS = tuple(inspect.signature(control.Environment).parameters)[3:]
 
 
+class _Limits:
+    """A frozen dataclass of positive body-frame limits, one per actuator, in order."""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The actuators' names, in the action's order."""
+        return tuple(f.name for f in dataclasses.fields(self))
+
+    def __post_init__(self):
+        for name in self.names:
+            check_positive(f"{type(self).__name__}.{name}", getattr(self, name))
+
+    def as_array(self) -> np.ndarray:
+        return np.array([getattr(self, name) for name in self.names])
+
+
 @dataclasses.dataclass(frozen=True)
-class ThrustLimits:
+class ThrustLimits(_Limits):
     """Body-frame force/moment an action of +-1 commands: surge X [N], sway Y [N], yaw
     moment N [N m].
 
@@ -57,12 +82,20 @@ class ThrustLimits:
     sway: float = 5000.0
     yaw_moment: float = 500.0
 
-    def __post_init__(self):
-        for name in ("surge", "sway", "yaw_moment"):
-            check_positive(f"ThrustLimits.{name}", getattr(self, name))
 
-    def as_array(self) -> np.ndarray:
-        return np.array([self.surge, self.sway, self.yaw_moment])
+@dataclasses.dataclass(frozen=True)
+class ThrustLimits6(_Limits):
+    """The 6-DOF vehicle's limits, in its motors' order: surge X, sway Y, heave Z [N],
+    roll K, pitch M, yaw N moments [N m]. The planar ones as :class:`ThrustLimits`;
+    heave as sway, roll and pitch as yaw (the depth and attitude regulator's default
+    gains need far less from a 0.5 m, 0.1 rad start: about 130 N and 20 N m)."""
+
+    surge: float = 5000.0
+    sway: float = 5000.0
+    heave: float = 5000.0
+    roll_moment: float = 500.0
+    pitch_moment: float = 500.0
+    yaw_moment: float = 500.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,19 +113,33 @@ class RewardShape:
     heading_margin: float = math.pi / 2
     value_at_margin: float = 0.1
     sigmoid: str = "gaussian"
+    depth_bound: float = 0.02
+    depth_margin: float = 0.5
+    tilt_bound: float = 0.02
+    tilt_margin: float = 0.5
+
+    def _tolerance(self, x: float, bound: float, margin: float) -> float:
+        return float(rewards.tolerance(abs(x), bounds=(0.0, bound), margin=margin,
+                                       sigmoid=self.sigmoid,
+                                       value_at_margin=self.value_at_margin))
 
     def position(self, distance: float) -> float:
-        return float(rewards.tolerance(distance, bounds=(0.0, self.position_bound),
-                                       margin=self.position_margin, sigmoid=self.sigmoid,
-                                       value_at_margin=self.value_at_margin))
+        return self._tolerance(distance, self.position_bound, self.position_margin)
 
     def heading(self, angle: float) -> float:
-        return float(rewards.tolerance(abs(angle), bounds=(0.0, self.heading_bound),
-                                       margin=self.heading_margin, sigmoid=self.sigmoid,
-                                       value_at_margin=self.value_at_margin))
+        return self._tolerance(angle, self.heading_bound, self.heading_margin)
+
+    def depth(self, error: float) -> float:
+        """Of the depth error ``z_d - z`` [m] (6-DOF)."""
+        return self._tolerance(error, self.depth_bound, self.depth_margin)
+
+    def tilt(self, angle: float) -> float:
+        """Of the tilt, the angle between the body z axis and the vertical [rad] (6-DOF)."""
+        return self._tolerance(angle, self.tilt_bound, self.tilt_margin)
 
 
 THRUST_LIMITS = ThrustLimits()
+THRUST_LIMITS6 = ThrustLimits6()
 REWARD = RewardShape()
 
 
@@ -114,50 +161,143 @@ class HoldReference(Reference):
 @dataclasses.dataclass(frozen=True)
 class Table1Terms:
     """What the table1 passive callback needs: the vehicle's ids in the compiled model
-    and the applied-term coefficients (laid out as ``hydrodynamics.COEF_NAMES``)."""
+    and the applied-term coefficients (laid out as ``hydrodynamics.COEF_NAMES`` for the
+    planar vehicle, ``hydro6.COEF6_NAMES`` for the 6-DOF one)."""
 
-    ids: VehicleIds
+    ids: VehicleIds | Vehicle6Ids
     coefficients: np.ndarray
 
 
-def thrust_limits(value) -> ThrustLimits:
-    """None (the defaults), a ThrustLimits, or three limits (X [N], Y [N], N [N m])."""
+def thrust_limits(value, kind: type = ThrustLimits):
+    """None (``kind``'s defaults), a ``kind`` (:class:`ThrustLimits` or
+    :class:`ThrustLimits6`), or one limit per actuator in its order."""
     if value is None:
-        return THRUST_LIMITS
-    if isinstance(value, ThrustLimits):
+        return kind()
+    if isinstance(value, kind):
         return value
-    return ThrustLimits(*check_vector("thrust_limits", value, 3, positive=True,
-                                      allow_zero=False))
+    n = len(dataclasses.fields(kind))
+    return kind(*check_vector("thrust_limits", value, n, positive=True, allow_zero=False))
+
+
+def limit_actuators(model: mj.MjModel, actuators, limits) -> None:
+    """Clamp each actuator's control to +-its limit (``ctrlrange``)."""
+    for actuator, limit in zip(actuators, limits.as_array(), strict=True):
+        model.actuator_ctrllimited[actuator] = True
+        model.actuator_ctrlrange[actuator] = (-limit, limit)
+
+
+_TARGET = "target"  # mocap body of the scenes (models/world.xml) marking the reference
+
+
+class PassivePhysics(mujoco.Physics):
+    """dm_control physics whose steps and forwards carry the MuJoCo engine's table1
+    applied terms (:class:`~auv_mujoco.mujoco.PassiveForces`), as the engine steps them.
+
+    The callback is installed around each ``step``/``forward`` and the previous
+    ``mjcb_passive`` restored after. A vehicle's subclass builds the model the way its
+    engine does and calls :meth:`from_terms`; it binds its state addresses in
+    :meth:`_bind` and names where the held disturbance lies (``disturbance_slice``).
+    """
+
+    _terms: Table1Terms | None = None
+    _forces: PassiveForces | None = None
+    disturbance_slice = DISTURBANCE
+
+    @classmethod
+    def from_terms(cls, model: mj.MjModel, terms: Table1Terms):
+        physics = cls.from_model(wrapper.MjModel(model))
+        physics._attach(terms)
+        mj.mj_setConst(physics.model.ptr, physics.data.ptr)
+        physics.after_reset()
+        return physics
+
+    def _attach(self, terms: Table1Terms) -> None:
+        """Keep the table1 terms and the addresses resolved by name once."""
+        self._terms, self._forces = terms, None
+        self._actuators = list(terms.ids.actuators)
+        target = mj.mj_name2id(self.model.ptr, mj.mjtObj.mjOBJ_BODY, _TARGET)
+        self._mocap = int(self.model.body_mocapid[target]) if target >= 0 else -1
+        self._bind(terms.ids)
+
+    def _bind(self, ids) -> None:
+        raise NotImplementedError
+
+    def copy(self, share_model=False):
+        new = super().copy(share_model=share_model)
+        new._attach(self._terms)
+        new.after_reset()
+        return new
+
+    def passive_forces(self) -> PassiveForces:
+        """The table1 applied terms bound to this physics' current mjData."""
+        if self._terms is None:
+            raise RuntimeError(f"AUV {type(self).__name__} without Table 1 terms: build it "
+                               f"with {type(self).__name__}.from_table1()")
+        if self._forces is None or self._forces.data is not self.data.ptr:
+            self._forces = PassiveForces(self.data.ptr, self._terms.ids,
+                                         self._terms.coefficients)
+        return self._forces
+
+    def step(self, nstep: int = 1) -> None:
+        with self.passive_forces().installed():
+            super().step(nstep)
+
+    def forward(self) -> None:
+        if self._terms is None:  # only while dm_control's constructor runs
+            return super().forward()
+        with self.passive_forces().installed():
+            super().forward()
+
+    def thrust(self) -> np.ndarray:
+        """Commanded tau, body frame, in the actuators' order [N, N m]."""
+        return self.data.ctrl[self._actuators]
+
+    def disturbance(self) -> np.ndarray:
+        """Held Eq. 33 disturbance E = (X, Y, N), body frame [N, N, N m]."""
+        return self.passive_forces().coefficients[self.disturbance_slice].copy()
+
+    def set_disturbance(self, disturbance) -> None:
+        self.passive_forces().coefficients[self.disturbance_slice] = disturbance
+
+    def move_target(self, eta_d) -> None:
+        """Put the scene's mocap marker at the reference point (visual only)."""
+        if self._mocap >= 0:
+            self.data.mocap_pos[self._mocap, :2] = eta_d[:2]
 
 
 class AUVTask(base.Task):
     """Shared by the AUV tasks: the normalised action, the marker, the episode start.
 
-    ``limits``: the :class:`ThrustLimits` an action of +-1 commands (default
-    :data:`THRUST_LIMITS`), or (X [N], Y [N], N [N m]).
+    ``limits``: the limits an action of +-1 commands, a ``limits_type``
+    (:class:`ThrustLimits` for the planar vehicle, default :data:`THRUST_LIMITS`) or
+    one value per actuator.
     """
 
     reference = None
+    limits_type = ThrustLimits
 
     def __init__(self, random=None, limits=None):
-        self.limits = thrust_limits(limits)
+        self.limits = thrust_limits(limits, self.limits_type)
         super().__init__(random=random)
 
     def action_spec(self, physics):
-        """a in [-1, 1]^3: fractions of ``limits`` (surge X, sway Y, yaw moment N); the
-        bounds have the action's shape, as dm_control's ``mujoco.action_spec`` gives them."""
-        return specs.BoundedArray((3,), np.float64, -np.ones(3), np.ones(3),
-                                  name="surge,sway,yaw_moment")
+        """a in [-1, 1]^n: fractions of ``limits`` (planar: surge X, sway Y, yaw moment
+        N); the bounds have the action's shape, as dm_control's ``mujoco.action_spec``
+        gives them."""
+        n = len(self.limits.names)
+        return specs.BoundedArray((n,), np.float64, -np.ones(n), np.ones(n),
+                                  name=",".join(self.limits.names))
 
     def before_step(self, action, physics):
-        physics.set_control(np.clip(check_action(action), -1.0, 1.0) * self.limits.as_array())
+        physics.set_control(np.clip(check_action(action, self.limits.names), -1.0, 1.0)
+                            * self.limits.as_array())
 
     def after_step(self, physics):
         physics.move_target(self.reference(physics.time())[0])
 
     def start(self, physics, eta0) -> None:
         """Begin at pose ``eta0`` at rest, no disturbance held."""
-        physics.set_state(eta0, np.zeros(3))
+        physics.set_state(eta0, np.zeros(len(eta0)))
         physics.set_disturbance(np.zeros(3))
         super().initialize_episode(physics)
 
@@ -167,20 +307,22 @@ class AUVTask(base.Task):
         return eta_d[:2] - physics.pose()[:2]
 
 
-def check_action(action) -> np.ndarray:
-    """``action`` as a float array of the action spec's shape (3,), all finite.
+def check_action(action, names=ThrustLimits().names) -> np.ndarray:
+    """``action`` as a float array of the action spec's shape (one per actuator of
+    ``names``), all finite.
 
     A wrong shape or a non-numeric action is a ConfigError naming ``action`` (numpy
     would broadcast or fail deep inside), and so is NaN or +-inf (MuJoCo would reject
     NaN mid-step and clip inf to the bound). A finite value outside [-1, 1] is clipped
     to the bounds, as a MuJoCo actuator clamps its control to ``ctrlrange``.
     """
-    expected = "an array of shape (3,): (surge, sway, yaw_moment) in [-1, 1]"
+    n = len(names)
+    expected = f"an array of shape ({n},): ({', '.join(names)}) in [-1, 1]"
     try:
         a = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError):
         raise ConfigError("action", action, expected) from None
-    if a.shape != (3,):
+    if a.shape != (n,):
         raise ConfigError("action", f"array of shape {a.shape}", expected)
     if not np.all(np.isfinite(a)):
         raise ConfigError("action", a.tolist(), "finite values (out-of-range finite values "

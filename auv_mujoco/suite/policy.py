@@ -5,6 +5,12 @@ hybrid law in the viewer. The FSMC and hybrid controllers carry Grünwald-Letnik
 memory (Eqs. 30-31): a policy must be called exactly once per control step, in time
 order, as the viewer and ``run_episode`` do; it resets the controller at each episode's
 FIRST time step and takes that episode's reference from the task.
+
+On a 6-DOF task (``depth_track``) the planar law drives (X, Y, N) from (x, y, psi) and
+(u, v, r), and the depth and attitude regulator
+:func:`auv_mujoco.laws.control.attitude_tau`, with the planar law's gains
+(``ControllerGains.attitude``, ``depth_kp``...), drives (Z, K, M)
+(:class:`~auv_mujoco.controllers.six_dof.SixDof`, as ``simulate(..., dof=6)``).
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import math
 import numpy as np
 
 from auv_mujoco.controllers import Controller, ControllerGains, make_controller
+from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.suite.common import HoldReference
@@ -30,7 +37,9 @@ class ControllerPolicy:
     The k-th call of an episode evaluates ``tau = controller(k h, eta, nu)`` with ``h``
     the environment's control timestep, ``eta = (x, y, atan2(sin psi, cos psi))`` and
     ``nu`` from the observation, and returns ``clip(tau / task.limits, -1, 1)``.
-    A built controller's ``dt`` must equal ``h``.
+    A built controller's ``dt`` must equal ``h``. On a 6-DOF task the controller is
+    wrapped in :class:`SixDof` (``eta``, ``nu`` and ``tau`` of six values, the angles
+    from their sines and cosines).
     """
 
     def __init__(self, env, controller: str | Controller = "hybrid", *,
@@ -52,14 +61,17 @@ class ControllerPolicy:
         elif abs(controller.dt - self.dt) > _TIME_TOLERANCE:
             raise ConfigError("controller.dt", controller.dt,
                               f"the environment's control timestep {self.dt:g} s")
-        self.controller = controller
         self._scale = 1.0 / self.task.limits.as_array()
+        if len(self._scale) == 6 and not isinstance(controller, SixDof):
+            controller = SixDof(controller)
+        self.controller = controller
         self._k = 0
-        self.last_tau = np.zeros(3)
+        self.last_tau = np.zeros(len(self._scale))
 
     def __call__(self, time_step) -> np.ndarray:
         if time_step.first():
-            self.controller.reference = self.task.reference
+            planar = getattr(self.controller, "planar", self.controller)
+            planar.reference = self.task.reference
             self.controller.reset()
             self._k = 0
         eta, nu = self.state(time_step.observation)
@@ -69,19 +81,27 @@ class ControllerPolicy:
 
     @staticmethod
     def state(observation) -> tuple[np.ndarray, np.ndarray]:
-        """(eta, nu) from an observation dict with ``pose`` and ``velocity``."""
+        """(eta, nu) from an observation dict with ``pose`` and ``velocity``: planar
+        ``pose`` (x, y, sin psi, cos psi), or 6-DOF (the same, then z and the sines and
+        cosines of phi and theta), giving eta = (x, y, psi) or (x, y, z, phi, theta, psi)."""
         try:
-            x, y, sin_psi, cos_psi = observation["pose"]
+            pose = np.array(observation["pose"], dtype=float)
             nu = np.array(observation["velocity"], dtype=float)
+            if pose.shape not in ((4,), (9,)):
+                raise ValueError
         except (KeyError, TypeError, IndexError, ValueError):
             raise ConfigError("observation", type(observation).__name__,
                               "a dict with 'pose' and 'velocity' "
                               "(environment_kwargs flat_observation=False)") from None
-        return np.array([x, y, math.atan2(sin_psi, cos_psi)]), nu
+        psi = math.atan2(pose[2], pose[3])
+        if len(pose) == 4:
+            return np.array([pose[0], pose[1], psi]), nu
+        return np.array([pose[0], pose[1], pose[4], math.atan2(pose[5], pose[6]),
+                         math.atan2(pose[7], pose[8]), psi]), nu
 
 
 def run_episode(env, policy) -> dict[str, np.ndarray]:
-    """Run one episode of ``policy``; time-major ``reward (N,)``, ``action (N, 3)``."""
+    """Run one episode of ``policy``; time-major ``reward (N,)``, ``action (N, n)``."""
     time_step = env.reset()
     rewards, actions = [], []
     while not time_step.last():
