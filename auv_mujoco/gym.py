@@ -64,6 +64,8 @@ __all__ = ["ENV_IDS", "AUVEnv", "GymControllerPolicy", "env_id", "register"]
 _MAX_SEED = 2**32  # np.random.RandomState takes seeds below this
 # Parts of an observation that are sines and cosines (bounded by [-1, 1]): name -> indices.
 _UNIT_PARTS = {"pose": (2, 3), "target": (2, 3)}
+# The 6-DOF pose (x, y, sin psi, cos psi, z, sin/cos roll, sin/cos pitch).
+_UNIT_PARTS_BY_SIZE = {("pose", 9): (2, 3, 5, 6, 7, 8)}
 
 
 def env_id(task: str) -> str:
@@ -110,7 +112,7 @@ class AUVEnv(gymnasium.Env):
             size = int(np.prod(part.shape, dtype=int))
             self.observation_slices[name] = slice(start, start + size)
             lo, hi = np.full(size, -np.inf), np.full(size, np.inf)
-            for i in _UNIT_PARTS.get(name, ()):
+            for i in _UNIT_PARTS_BY_SIZE.get((name, size), _UNIT_PARTS.get(name, ())):
                 lo[i], hi[i] = -1.0, 1.0
             low.append(lo)
             high.append(hi)

@@ -137,6 +137,13 @@ def out_of_plane_excursions(t: np.ndarray, eta: np.ndarray, *,
             for i, name in ((2, "z"), (3, "phi"), (4, "theta"))}
 
 
+def _planar(result, name: str) -> np.ndarray:
+    """``result``'s planar (x, y, psi) / (X, Y, N) view of ``eta`` or ``tau`` (the arrays
+    themselves for a 3-DOF run; any object with ``eta``/``tau`` of width 3 too)."""
+    view = getattr(result, f"planar_{name}", None)
+    return view() if view is not None else getattr(result, name)
+
+
 def rms_error_norm(metrics: dict) -> float:
     """RMS of the planar error norm, ``sqrt(rms_e_x^2 + rms_e_y^2)`` [m]."""
     return float(np.hypot(metrics["rms_e_x"], metrics["rms_e_y"]))
@@ -151,7 +158,7 @@ def deviation(a, b) -> dict[str, float]:
     """Largest difference between two runs on one time grid: ``max_t |x_a - x_b|``,
     the same for y and psi, and the planar ``max_t |(x, y)_a - (x, y)_b|`` [m, rad]."""
     _check_same_grid(a, b)
-    d = a.eta - b.eta
+    d = _planar(a, "eta") - _planar(b, "eta")
     return {"x": float(np.abs(d[:, 0]).max()), "y": float(np.abs(d[:, 1]).max()),
             "psi": float(np.abs(d[:, 2]).max()), "xy": float(np.hypot(d[:, 0], d[:, 1]).max())}
 
@@ -184,10 +191,11 @@ def steady_metrics(result) -> dict[str, float]:
     """Chattering metrics over ``t >= min(STEADY_FROM_S, duration / 2)``: ``hf_rms_tau``
     [N], ``tv_tau_X``, ``tv_tau_Y`` [N/s] and ``hf_power_fraction`` [-]."""
     t_from = min(STEADY_FROM_S, 0.5 * float(result.t[-1]))
-    m = compute_metrics(result.t, result.eta, result.eta_d, result.tau, t_from=t_from)
+    eta, tau = _planar(result, "eta"), _planar(result, "tau")
+    m = compute_metrics(result.t, eta, result.eta_d, tau, t_from=t_from)
     keep = result.t >= t_from
     out = {k: m[k] for k in ("t_from", "tv_tau_X", "tv_tau_Y", "hf_power_fraction")}
-    out["hf_rms_tau"] = hf_rms(result.t[keep], result.tau[keep])
+    out["hf_rms_tau"] = hf_rms(result.t[keep], tau[keep])
     return out
 
 
@@ -207,4 +215,4 @@ def tracking_errors(result) -> dict[str, float]:
             "max_abs_e_y": float(np.abs(e[:, 1]).max()),
             "rms_e_x": float(np.sqrt(np.mean(e[:, 0] ** 2))),
             "rms_e_y": float(np.sqrt(np.mean(e[:, 1] ** 2))),
-            "max_abs_psi": float(np.abs(result.eta[:, 2]).max())}
+            "max_abs_psi": float(np.abs(_planar(result, "eta")[:, 2]).max())}

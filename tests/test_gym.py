@@ -17,7 +17,8 @@ from auv_mujoco.errors import ConfigError
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "gym_episode.py"
 IDS = {"track_lissajous": "auv_mujoco/TrackLissajous-v0", "track_noise": "auv_mujoco/TrackNoise-v0",
-       "station_keep": "auv_mujoco/StationKeep-v0", "track_circle": "auv_mujoco/TrackCircle-v0"}
+       "station_keep": "auv_mujoco/StationKeep-v0", "track_circle": "auv_mujoco/TrackCircle-v0",
+       "depth_track": "auv_mujoco/DepthTrack-v0"}
 # check_env's advice on unbounded Box observations: positions and velocities are unbounded.
 _UNBOUNDED = "Box observation space m"
 

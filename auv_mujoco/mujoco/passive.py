@@ -22,7 +22,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.mujoco import capi
-from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
+from auv_mujoco.laws.hydro6 import COEF6_NAMES, DISTURBANCE6, applied_force6
 from auv_mujoco.mujoco.hydrodynamics import (
     COEF_NAMES,
     DISTURBANCE,
@@ -86,7 +86,8 @@ class PassiveForces:
 
     def set_disturbance(self, disturbance) -> None:
         """Hold the body-frame disturbance E [N, N, N m] over the next step."""
-        self.coefficients[DISTURBANCE] = disturbance
+        self.coefficients[DISTURBANCE if self.vehicle == capi.PLANAR
+                          else DISTURBANCE6] = disturbance
 
     def _python_hook(self, model_address: int, data_address: int) -> None:
         """Called by the compiled callback for this mjData only; an exception (Ctrl-C
