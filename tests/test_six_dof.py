@@ -1,0 +1,298 @@
+"""The 6-DOF vehicle: the laws by hand, the two engines against each other, the planar
+reduction, currents, the thrust line, validation and the compiled loops."""
+
+import dataclasses
+import math
+import threading
+
+import numpy as np
+import pytest
+
+from auv_mujoco import AUVParams, ConfigError, simulate
+from auv_mujoco.current import Current, current_sequence
+from auv_mujoco.engines import make_engine
+from auv_mujoco.laws import vehicle6 as law6
+from auv_mujoco.laws.control import attitude_tau
+from auv_mujoco.laws.records import vehicle6
+from auv_mujoco.runconfig import RunConfig
+from auv_mujoco.studies.agreement6 import CURRENT, THRUST_OFFSET, OpenLoop6
+from auv_mujoco.studies.comparison import OpenLoopProfile
+
+P = AUVParams()
+LEVEL = law6.rotation(1.0, 0.0, 0.0, 0.0)
+
+
+def _rot_x(phi):
+    return law6.rotation(*law6.quaternion(phi, 0.0, 0.0))
+
+
+# --- the laws by hand -------------------------------------------------------------------
+def test_surge_alone_is_table1_damping():
+    f = law6.forces(vehicle6(P), LEVEL, 0.5, 0, 0, 0, 0, 0, 0.0, 0.0)
+    assert f == pytest.approx((-(70 + 100 * 0.5) * 0.5, 0, 0, 0, 0, 0), abs=1e-15)
+
+
+def test_planar_terms_are_eq_2():
+    """In the plane the 6-DOF right-hand side is the 3-DOF model's Eq. 2."""
+    u, v, r = 0.7, -0.2, 0.1
+    fx, fy, fz, mx, my, mz = law6.forces(vehicle6(P), LEVEL, u, v, 0, 0, 0, r, 0.0, 0.0)
+    assert fx == pytest.approx(265 * v * r - (70 + 100 * abs(u)) * u, rel=1e-14)
+    assert fy == pytest.approx(-215 * u * r - (100 + 200 * abs(v)) * v, rel=1e-14)
+    assert mz == pytest.approx((215 - 265) * u * v - (50 + 100 * abs(r)) * r, rel=1e-14)
+    assert (fz, mx, my) == (0.0, 0.0, 0.0)
+
+
+def test_restoring_moment_is_b_bg_sin_phi_and_theta():
+    b_bg = 185 * 9.81 * 0.05
+    for phi in (0.1, -0.3):
+        f = law6.forces(vehicle6(P), _rot_x(phi), 0, 0, 0, 0, 0, 0, 0.0, 0.0)
+        assert f[3] == pytest.approx(-b_bg * math.sin(phi), rel=1e-12)
+        assert f[:3] == pytest.approx((0, 0, 0), abs=1e-12)  # W = B: no net force
+    R = law6.rotation(*law6.quaternion(0.0, 0.2, 0.0))
+    assert law6.forces(vehicle6(P), R, 0, 0, 0, 0, 0, 0, 0, 0)[4] == pytest.approx(
+        -b_bg * math.sin(0.2), rel=1e-12)
+
+
+def test_net_buoyancy_lifts_along_earth_z():
+    heavy = dataclasses.replace(P, buoyancy_ratio=0.9)
+    f = law6.forces(vehicle6(heavy), LEVEL, 0, 0, 0, 0, 0, 0, 0, 0)
+    assert f[2] == pytest.approx(-0.1 * 185 * 9.81, rel=1e-12)
+
+
+def test_current_enters_as_relative_velocity():
+    """A vehicle drifting with the water feels no drag; one at rest in a current feels
+    the damping of the relative velocity."""
+    p = vehicle6(P)
+    assert law6.forces(p, LEVEL, 0.3, 0.2, 0, 0, 0, 0, 0.3, 0.2) == pytest.approx((0,) * 6)
+    f = law6.forces(p, LEVEL, 0, 0, 0, 0, 0, 0, 0.4, 0.0)
+    assert f[0] == pytest.approx((70 + 100 * 0.4) * 0.4, rel=1e-14)
+
+
+def test_thrust_line_below_the_cg_pitches():
+    p = vehicle6(P, (0.0, 0.0, -0.1))
+    assert law6.thrust_wrench(p, 100.0, 0, 0, 0, 0, 0) == pytest.approx(
+        (100, 0, 0, 0, -10.0, 0))
+    p = vehicle6(P, (0.2, 0.1, 0.0))
+    assert law6.thrust_wrench(p, 0, 50.0, 0, 1.0, 2.0, 3.0) == pytest.approx(
+        (0, 50, 0, 1.0, 2.0, 3.0 + 0.2 * 50))
+
+
+def test_attitude_regulator_by_hand():
+    from auv_mujoco.controllers import ControllerGains
+    from auv_mujoco.laws.records import law_params
+
+    g = ControllerGains(depth_kp=2.0, depth_kd=3.0, roll_kp=5.0, roll_kd=7.0,
+                        pitch_kp=11.0, pitch_kd=13.0)
+    law = law_params(g, 1e-3, kind=1, hybrid=1.0)
+    assert attitude_tau(law, 0.5, 0.1, -0.2, 0.3, -0.4, 0.6) == pytest.approx(
+        (-2 * 0.5 - 3 * 0.3, -5 * 0.1 + 7 * 0.4, 11 * 0.2 - 13 * 0.6))
+    free = law_params(dataclasses.replace(g, attitude="restoring"), 1e-3, kind=1, hybrid=1.0)
+    assert attitude_tau(free, 0.5, 0.1, -0.2, 0.3, -0.4, 0.6) == (0.0, 0.0, 0.0)
+
+
+def test_euler_quaternion_round_trip_and_unwrap():
+    for angles in ((0.1, -0.2, 0.3), (-1.0, 1.2, -3.0), (0.0, 0.0, math.pi - 1e-9)):
+        q = law6.quaternion(*angles)
+        assert math.fsum(c * c for c in q) == pytest.approx(1.0, abs=1e-15)
+        assert law6.euler(*q) == pytest.approx(angles, abs=1e-12)
+    assert law6.unwrap(-math.pi + 0.1, math.pi - 0.1) == pytest.approx(math.pi + 0.1)
+
+
+def test_roll_oscillates_at_the_metacentric_frequency():
+    """Small free roll: period 2 pi sqrt((I_x - K_pdot) / (B BG)), damped by K_p."""
+    still = dataclasses.replace(P, K_p=0.0, K_pp=0.0)
+    e = make_engine("analytic", still, 1e-3, dof=6)
+    e.reset((0, 0, 0, 0.01, 0, 0), (0,) * 6)
+    phi = []
+    for _ in range(3000):
+        phi.append(e.state()[0][3])
+        e.step(np.zeros(6), np.zeros(3))
+    phi = np.array(phi)
+    crossings = np.flatnonzero(np.diff(np.sign(phi)) != 0) * 1e-3
+    period = 2.0 * np.mean(np.diff(crossings))
+    expected = 2 * math.pi * math.sqrt(5.5 / (185 * 9.81 * 0.05))
+    assert period == pytest.approx(expected, rel=2e-3)
+
+
+def test_energy_decays_without_forces():
+    """Kinetic energy (rigid body plus added mass) plus the metacentric potential
+    never grows with tau = E = 0 in still water."""
+    e = make_engine("analytic", P, 1e-3, dof=6)
+    e.reset((0, 0, 0, 0.2, -0.1, 0), (0.8, 0.3, -0.2, 0.4, 0.2, -0.3))
+    m = np.array([215, 265, 265, 5.5, 80, 80])
+    b_bg = 185 * 9.81 * 0.05
+    energy = []
+    for _ in range(3000):
+        eta, nu = e.state()
+        k_up = math.cos(eta[3]) * math.cos(eta[4])  # body z . earth z
+        energy.append(0.5 * np.sum(m * nu * nu) + b_bg * (1 - k_up))
+        e.step(np.zeros(6), np.zeros(3))
+    assert np.all(np.diff(energy) <= 1e-12) and energy[-1] < 0.5 * energy[0]
+
+
+# --- the engines against each other ------------------------------------------------------
+@pytest.mark.parametrize("current", [None, CURRENT], ids=["still", "current"])
+def test_mujoco_agrees_with_the_analytic_model_open_loop(current):
+    """30 s at 1 ms, all six forces varying, a thrust line off the CG: <= 1e-8 m."""
+    kw = {"duration": 30.0, "dof": 6, "thrust_offset": THRUST_OFFSET, "current": current}
+    mj, an = simulate(OpenLoop6(), "mujoco", **kw), simulate(OpenLoop6(), "analytic", **kw)
+    assert np.abs(mj.eta[:, :3] - an.eta[:, :3]).max() <= 1e-8
+    assert np.abs(mj.eta[:, 3:] - an.eta[:, 3:]).max() <= 1e-8
+    assert np.abs(an.eta[:, 2:5]).max() > 1e-2  # it did leave the plane
+
+
+def test_planar_vehicle_in_a_current_agrees_across_engines():
+    kw = {"duration": 20.0, "current": CURRENT}
+    mj, an = simulate(OpenLoopProfile(), "mujoco", **kw), simulate(OpenLoopProfile(),
+                                                                   "analytic", **kw)
+    still = simulate(OpenLoopProfile(), "analytic", duration=20.0)
+    assert np.abs(mj.eta - an.eta).max() <= 1e-8
+    assert np.abs(an.eta[:, :2] - still.eta[:, :2]).max() > 1.0  # the current moved it
+
+
+@pytest.mark.parametrize("engine", ["analytic", "mujoco"])
+def test_planar_reduction_of_the_paper_scenario(engine):
+    planar = simulate("hybrid", engine, duration=30.0)
+    free = simulate("hybrid", engine, duration=30.0, dof=6)
+    assert free.eta.shape == (30001, 6) and free.tau.shape == (30001, 6)
+    assert np.abs(free.eta[:, :2] - planar.eta[:, :2]).max() <= 1e-9
+    assert np.abs(free.eta[:, 2:5]).max() <= 1e-9
+    # tau starts at ~3e4 N (the sign switching): equal to ~1e-10 of it
+    assert np.abs(free.tau[:, [0, 1, 5]] - planar.tau).max() <= 1e-9 * np.abs(planar.tau).max()
+
+
+@pytest.mark.parametrize("engine", ["analytic", "mujoco"])
+def test_compiled_6dof_loop_is_the_pure_loop(engine):
+    kw = {"duration": 3.0, "dof": 6, "thrust_offset": (0, 0, -0.1), "current": CURRENT}
+    fast = simulate("hybrid", engine, compiled=True, **kw)
+    pure = simulate("hybrid", engine, compiled=False, **kw)
+    assert fast.metadata["compiled"] and not pure.metadata["compiled"]
+    for name in ("eta", "nu", "tau"):
+        np.testing.assert_array_equal(getattr(fast, name), getattr(pure, name))
+
+
+def test_python_passive_hook_is_the_compiled_one():
+    kw = {"duration": 2.0, "dof": 6, "thrust_offset": THRUST_OFFSET}
+    a = simulate(OpenLoop6(), "mujoco", passive="python", **kw)
+    b = simulate(OpenLoop6(), "mujoco", **kw)
+    np.testing.assert_array_equal(a.eta, b.eta)
+
+
+def test_6dof_mujoco_runs_in_threads_as_serially():
+    kw = {"duration": 2.0, "dof": 6, "current": CURRENT}
+    serial = [simulate(c, "mujoco", compiled=False, **kw).eta for c in ("hybrid", "pd")]
+    out = {}
+
+    def run(i, c):
+        out[i] = simulate(c, "mujoco", compiled=False, **kw).eta
+
+    threads = [threading.Thread(target=run, args=(i, c)) for i, c in
+               enumerate(("hybrid", "pd"))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for i in range(2):
+        np.testing.assert_array_equal(out[i], serial[i])
+
+
+def test_fluid_mode_is_neutral_at_rest_and_drags_in_motion():
+    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    with e.session():
+        e.reset((0,) * 6, (0,) * 6)
+        for _ in range(500):
+            e.step(np.zeros(6), np.zeros(3))
+        assert np.abs(e.state()[0]).max() < 1e-12  # weight and buoyancy cancel
+        e.reset((0,) * 6, (1.0, 0, 0, 0, 0, 0))
+        for _ in range(1000):
+            e.step(np.zeros(6), np.zeros(3))
+        assert 0.0 < e.state()[1][0] < 1.0
+
+
+def test_thrust_offset_pitches_the_vehicle_and_regulator_holds_it():
+    kw = {"duration": 20.0, "dof": 6, "thrust_offset": (0.0, 0.0, -0.1)}
+    held = simulate("hybrid", "mujoco", **kw)
+    free = simulate("hybrid", "mujoco", attitude="restoring", **kw)
+    assert 0 < np.abs(held.eta[:, 4]).max() < np.abs(free.eta[:, 4]).max()
+
+
+def test_gauss_markov_current_is_seeded_and_has_its_statistics():
+    c = Current(speed=0.3, direction=0.5, std=0.05, time_constant=10.0)
+    a = current_sequence(c, 500_000, 0.1, seed=3)  # 5000 time constants
+    assert np.array_equal(a, current_sequence(c, 500_000, 0.1, seed=3))
+    assert not np.array_equal(a, current_sequence(c, 500_000, 0.1, seed=4))
+    speed = np.hypot(a[:, 0], a[:, 1])
+    assert speed.mean() == pytest.approx(0.3, abs=0.01)
+    assert speed.std() == pytest.approx(0.05, rel=0.06)
+    lag = np.corrcoef(speed[:-100], speed[100:])[0, 1]  # 10 s apart: exp(-1)
+    assert lag == pytest.approx(math.exp(-1.0), abs=0.05)
+    assert np.allclose(a[:, 1] / a[:, 0], math.tan(0.5))
+    assert current_sequence(None, 10, 0.01, 0) is None
+    const = current_sequence(Current(speed=0.2), 5, 0.01, 0)
+    assert np.all(const == [0.2, 0.0])
+
+
+def test_the_disturbance_keeps_its_numbers_with_a_current():
+    a = simulate("hybrid", "analytic", duration=1.0, dof=6)
+    b = simulate("hybrid", "analytic", duration=1.0, dof=6, current={"speed": 0.0})
+    np.testing.assert_array_equal(a.eta, b.eta)
+
+
+# --- configuration and validation ---------------------------------------------------------
+@pytest.mark.parametrize("options, message", [
+    ({"dof": 4}, "Scenario.dof=4 is invalid: expected 3 (planar) or 6 (free)"),
+    ({"thrust_offset": (0, 0, 0.1)}, "Scenario.thrust_offset=(0.0, 0.0, 0.1) is invalid: "
+     "expected (0, 0, 0) for dof=3 (a thrust line off the centre of gravity needs the "
+     "6-DOF vehicle: dof=6)"),
+    ({"dof": 6, "thrust_offset": (0, 2.0, 0)},
+     "Scenario.thrust_offset[1]=2.0 is invalid: expected in [-1, 1] m"),
+    ({"dof": 6, "eta0": (1, 2, 3, 4)},
+     "Scenario.eta0=(1, 2, 3, 4) is invalid: expected a sequence of 6 numbers"),
+    ({"current": {"speed": 9.0}}, "current.speed=9.0 is invalid: expected a value in [0, 5]"),
+    ({"current": {"sped": 0.1}}, "current.sped=0.1 is invalid: expected a field of "
+     "Current: speed, direction, std, time_constant"),
+    ({"current": 0.3}, "current=0.3 is invalid: expected None, a Current(speed, direction, "
+     "std, time_constant) or a mapping of those fields"),
+    ({"attitude": "hover"}, "ControllerGains.attitude='hover' is invalid: expected one of "
+     "'pd', 'restoring'"),
+])
+def test_bad_6dof_options_name_the_field(options, message):
+    with pytest.raises(ConfigError) as info:
+        simulate("hybrid", duration=0.01, **options)
+    assert str(info.value) == message
+
+
+def test_a_callable_controller_gets_and_returns_six_values():
+    seen = []
+
+    def ctrl(t, eta, nu):
+        seen.append((eta.shape, nu.shape))
+        return np.zeros(6)
+
+    r = simulate(ctrl, "analytic", duration=0.01, dof=6, eta0=(0, 0, -1.0, 0, 0, 0.5))
+    assert seen[0] == ((6,), (6,)) and r.eta[0, 2] == -1.0 and r.eta[0, 5] == 0.5
+    with pytest.raises(ConfigError, match=r"returned shape \(3,\).*tau of shape \(6,\)"):
+        simulate(lambda t, e, n: np.zeros(3), "analytic", duration=0.01, dof=6)
+
+
+def test_run_config_carries_the_6dof_options():
+    run = RunConfig.from_options("hybrid", "mujoco", duration=5.0, dof=6,
+                                 thrust_offset=(0, 0, -0.1), current=CURRENT)
+    assert RunConfig.from_dict(run.to_dict()) == run
+    assert run.run_key() == RunConfig.from_dict(run.to_dict()).run_key()
+    r = simulate(run)
+    assert r.metadata["config_hash"] == run.run_key() and r.eta.shape[1] == 6
+    # The planar run's key is what it was before the 6-DOF options existed.
+    assert RunConfig.from_options("hybrid").run_key() == RunConfig("hybrid").run_key()
+    assert dict(RunConfig.from_options("hybrid").scenario) == {}
+
+
+def test_a_regular_install_carries_every_model_file():
+    """scene.xml and scene6.xml include their parts: all of them must be installed."""
+    import tomllib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    config = tomllib.loads((root / "pyproject.toml").read_text())
+    listed = config["tool"]["setuptools"]["data-files"]["share/auv_mujoco/models"]
+    assert sorted(listed) == sorted(f"models/{p.name}" for p in (root / "models").glob("*.xml"))
