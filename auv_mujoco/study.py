@@ -6,7 +6,10 @@ disturbance sigma or a controller option. Each run has a *role* that says what i
 - ``"paper"``: the Section 6 scenario (sigma as given, 0.1 N by default);
 - ``"noise-free"``: the same with sigma = 0, the reference the noise runs are measured from;
 - ``"noise"``: the noise run, a larger sigma (Fig. 7's robustness study);
-- ``"boundary-layer"``: the hybrid with ``sat(s / phi)`` instead of ``sign(s)`` (docs/readings.md).
+- ``"boundary-layer"``: the hybrid with ``sat(s / phi)`` instead of ``sign(s)`` (docs/readings.md);
+- ``"6dof"``, ``"6dof-offset"``, ``"6dof-current"``: the paper's scenario on the vehicle
+  free in six degrees of freedom (plane released; thrust line below the centre of
+  gravity; in a current), see :mod:`auv_mujoco.studies.six_dof`.
 
 The figures and the report look runs up by ``(role, engine label, controller)``.
 """
@@ -26,7 +29,8 @@ from auv_mujoco.runconfig import RunConfig
 __all__ = ["ROLES", "STEADY_FILE", "RunSpec", "Study", "engine_label", "save_run"]
 
 STEADY_FILE = "steady_metrics.json"
-ROLES = ("paper", "noise-free", "noise", "boundary-layer")
+ROLES = ("paper", "noise-free", "noise", "boundary-layer", "6dof", "6dof-offset",
+         "6dof-current")
 
 
 def engine_label(engine: str, hydrodynamics: str | None = None) -> str:
@@ -60,11 +64,11 @@ class RunSpec:
 
     @property
     def label(self) -> str:
-        """Directory name of the run, e.g. ``mujoco-fluid-hybrid`` or
-        ``analytic-fsmc-sigma10``."""
+        """Directory name of the run, e.g. ``mujoco-fluid-hybrid``,
+        ``analytic-fsmc-sigma10`` or ``mujoco-hybrid-6dof-offset``."""
         base = f"{self.engine_label}-{self.controller}"
         suffix = {"paper": "", "noise-free": "-sigma0", "noise": f"-sigma{self.noise_std:g}",
-                  "boundary-layer": "-sat"}[self.role]
+                  "boundary-layer": "-sat"}.get(self.role, f"-{self.role}")
         return base + suffix
 
     def config(self, base: RunConfig) -> RunConfig:

@@ -7,6 +7,7 @@ from auv_mujoco import simulate
 from auv_mujoco.figures import FIGURES, envelope, make_figures
 from auv_mujoco.figures.style import save_figure
 from auv_mujoco.report.build import figure_caption
+from auv_mujoco.studies.six_dof import CASES as SIX_DOF_CASES
 from auv_mujoco.study import RunSpec, Study
 
 DURATION = 1.0  # [s] short runs: the figures' layout does not depend on the length
@@ -19,6 +20,9 @@ def _study(engines=("analytic", "mujoco"), controllers=("fsmc", "hybrid", "pd"))
     specs += [RunSpec(c, "analytic", s, role)
               for c in ("fsmc", "hybrid") for s, role in ((0.0, "noise-free"), (10.0, "noise"))]
     specs += [RunSpec("hybrid", role="boundary-layer", options=(("switching", "sat"),))]
+    if "mujoco" in engines and "hybrid" in controllers:  # the 6-DOF study's cases
+        specs += [RunSpec("hybrid", "mujoco", role=c.role, options=c.spec_options())
+                  for c in SIX_DOF_CASES]
     results = [simulate(s.controller, s.engine, duration=DURATION, noise_std=s.noise_std,
                         **dict(s.options)) for s in specs]
     return Study(specs, results)

@@ -7,6 +7,10 @@ llvmpipe): no multisampling, shadows, reflections or skybox. The travelled path 
 the reference are appended as line geoms after ``mjv_updateScene``; the scene's own
 fixed markers (site group 2) are hidden so that any reference is drawn correctly.
 
+A 6-DOF result (``eta`` of six columns) is replayed on ``models/scene6.xml``'s free
+vehicle: position and the quaternion of its Euler angles into the free joint's qpos,
+with depth, roll and pitch in the overlay; a planar result is drawn exactly as before.
+
 Requires ``MUJOCO_GL`` to be set before ``mujoco`` is imported (see ``backend``).
 """
 
@@ -19,6 +23,7 @@ import numpy as np
 
 from auv_mujoco.errors import RenderError
 from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
+from auv_mujoco.mujoco.vehicle6 import DEFAULT_MODEL6, resolve_ids6
 from auv_mujoco.render.polyline import simplify
 from auv_mujoco.render.settings import RenderSettings
 
@@ -43,9 +48,11 @@ _EYE = np.eye(3).ravel()
 
 @dataclasses.dataclass(frozen=True)
 class Track:
-    """One pane's replay data at the video's frame times: ``t (F,)`` [s], ``eta`` and
-    ``eta_d`` ``(F, 3)`` earth frame, ``reference`` ``(P, 3)`` the whole reference path
-    (decimated), and the pane's title (e.g. ``"hybrid · mujoco"``)."""
+    """One pane's replay data at the video's frame times: ``t (F,)`` [s], ``eta``
+    ``(F, 3)`` (or ``(F, 6)`` for a 6-DOF run) and ``eta_d`` ``(F, 3)`` earth frame,
+    ``reference`` ``(P, 3)`` the whole reference path (decimated), and the pane's title
+    (e.g. ``"hybrid · mujoco"``). A 6-DOF track also has ``quaternion`` ``(F, 4)`` (w,
+    x, y, z) of its attitude."""
 
     title: str
     t: np.ndarray
@@ -54,6 +61,11 @@ class Track:
     reference: np.ndarray
     speed: float
     vertices: np.ndarray  # frame indices of the simplified travelled path
+    quaternion: np.ndarray | None = None  # (F, 4), 6-DOF tracks only
+
+    @property
+    def dof(self) -> int:
+        return int(self.eta.shape[1])
 
     @classmethod
     def from_result(cls, result, times: np.ndarray, settings: RenderSettings,
@@ -63,10 +75,16 @@ class Track:
         ref = result.eta_d[:, :2]
         meta = result.metadata
         eta = result.eta[idx]
+        quat = None
+        if eta.shape[1] == 6:
+            from auv_mujoco.laws.vehicle6 import quaternion
+
+            q = getattr(quaternion, "py_func", quaternion)  # plain Python: no compiling
+            quat = np.array([q(*row[3:6]) for row in eta], dtype=float).reshape(-1, 4)
         return cls(title=title or f"{meta.get('controller', '?')} | {meta.get('engine', '?')}",
                    t=result.t[idx], eta=eta, eta_d=result.eta_d[idx],
                    reference=ref[simplify(ref, max_vertices=n)], speed=settings.speed,
-                   vertices=simplify(eta[:, :2], max_vertices=n))
+                   vertices=simplify(eta[:, :2], max_vertices=n), quaternion=quat)
 
 
 def _fmt_length(x: float, sign: str = "+") -> str:
@@ -134,12 +152,19 @@ def _add_target(scene, pos) -> None:
 class FrameRenderer:
     """Renders frames of ``n_panes`` tracks side by side, ``width * n_panes`` x ``height``."""
 
-    def __init__(self, settings: RenderSettings, n_panes: int = 1, model_path=None):
+    def __init__(self, settings: RenderSettings, n_panes: int = 1, model_path=None,
+                 dof: int = 3):
         self.settings = settings
         self.n_panes = n_panes
+        self.dof = dof
         w, h = settings.width, settings.height
-        self.model = load_model(model_path)
-        self.ids = resolve_ids(self.model)
+        if dof == 6:
+            model_path = DEFAULT_MODEL6 if model_path is None else model_path
+            self.model = load_model(model_path)
+            self.ids = resolve_ids6(self.model, model_path)
+        else:
+            self.model = load_model(model_path)
+            self.ids = resolve_ids(self.model)
         self.camera = self._camera(model_path)
         self.seabed_z = _plain_seabed(self.model)
         vis = self.model.vis
@@ -182,8 +207,16 @@ class FrameRenderer:
         return cam
 
     def _scene_for(self, track: Track, k: int) -> None:
-        for i, adr in enumerate(self.ids.qpos):
-            self.data.qpos[adr] = track.eta[k, i]
+        if track.dof != self.dof:
+            raise RenderError(f"a {track.dof}-DOF track on a renderer of the {self.dof}-DOF "
+                              "vehicle")
+        if self.dof == 6:  # the free joint: position, then the quaternion (w, x, y, z)
+            a = self.ids.qpos
+            self.data.qpos[a: a + 3] = track.eta[k, :3]
+            self.data.qpos[a + 3: a + 7] = track.quaternion[k]
+        else:
+            for i, adr in enumerate(self.ids.qpos):
+                self.data.qpos[adr] = track.eta[k, i]
         mujoco.mj_kinematics(self.model, self.data)  # bodies, geoms, sites; not cameras
         mujoco.mj_comPos(self.model, self.data)  # subtree_com, which the tracking camera uses
         # Poses of the model's cameras (cam_xpos, cam_xmat), which a fixed MjvCamera
@@ -208,6 +241,11 @@ class FrameRenderer:
         left = "\n".join((track.title, "t", "e_x", "e_y", "|e|"))
         right = "\n".join((f"x{track.speed:g}", f"{track.t[k]:7.1f} s", _fmt_length(e[0]),
                            _fmt_length(e[1]), _fmt_length(float(np.hypot(*e)), "")))
+        if track.dof == 6:
+            z, phi, theta = track.eta[k, 2:5]
+            left += "\nz\nroll\npitch"
+            right += (f"\n{_fmt_length(float(z))}\n{np.degrees(phi):+.3f} deg"
+                      f"\n{np.degrees(theta):+.3f} deg")
         mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT,
                            viewport, left, right, self.context)
 

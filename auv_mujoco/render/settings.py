@@ -12,11 +12,14 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.validation import check_choice, check_int, check_positive
 
 __all__ = ["CAMERAS", "MAX_FPS", "MAX_FRAMES", "MAX_FRAME_AREA", "MAX_FRAME_SIDE",
-           "MAX_RENDER_WORKERS", "X264_PRESETS", "RenderSettings", "check_video",
-           "frame_count", "frame_times"]
+           "MAX_RENDER_WORKERS", "SCENE6_CAMERAS", "X264_PRESETS", "RenderSettings",
+           "check_video", "frame_count", "frame_times"]
 
 # "track": a camera that follows the vehicle; the others are cameras of models/scene.xml.
 CAMERAS = ("track", "overview", "side", "chase")
+# Cameras of the 6-DOF vehicle (models/auv6.xml) that the planar scene lacks: "astern"
+# follows the vehicle from behind, so its roll and pitch show.
+SCENE6_CAMERAS = ("astern",)
 X264_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium")
 MAX_FPS = 240
 # Frames per video: 100 s at the default speed and fps make 300; 100000 are ~55 min of
@@ -38,7 +41,7 @@ class RenderSettings:
     ``width`` x ``height`` [px] per pane (even numbers, for yuv420p); ``fps`` video
     frames per second; ``speed`` simulated seconds per video second (the reference's
     period is 628 s, so the default 10 is a time-lapse: 100 s become 10 s of video);
-    ``camera`` one of :data:`CAMERAS`; ``track_distance`` [m] and ``track_elevation``
+    ``camera`` one of :data:`CAMERAS` (or :data:`SCENE6_CAMERAS`, for 6-DOF results); ``track_distance`` [m] and ``track_elevation``
     [deg] of the tracking camera; ``workers`` render processes (None: one per core);
     ``chunk`` frames per task; ``crf`` the H.264 quality (lower is better, larger);
     ``preset`` the x264 speed preset (``"superfast"`` encodes ~30 % faster into files
@@ -71,7 +74,7 @@ class RenderSettings:
         if fps > MAX_FPS:
             raise ConfigError(p + "fps", fps, f"an integer from 1 to {MAX_FPS}")
         object.__setattr__(self, "speed", check_positive(p + "speed", self.speed))
-        check_choice(p + "camera", self.camera, CAMERAS)
+        check_choice(p + "camera", self.camera, CAMERAS + SCENE6_CAMERAS)
         check_positive(p + "track_distance", self.track_distance)
         if self.workers is not None:
             workers = check_int(p + "workers", self.workers, minimum=1)

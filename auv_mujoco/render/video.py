@@ -84,32 +84,39 @@ class VideoRenderer:
         return [] if self._pool is None else self._pool.worker_pids()
 
     def write(self, results: Sequence, path, *, titles: Sequence[str] | None = None,
-              progress: Callable[[int], None] | None = None) -> Path:
+              progress: Callable[[int], None] | None = None,
+              settings: RenderSettings | None = None) -> Path:
         """Render ``results`` side by side (one pane each) into the MP4 at ``path``.
 
         ``progress(n)`` is called with the number of frames encoded since the last call.
+        ``settings``: this video's own (e.g. another camera; default the renderer's).
+        The results are all planar (models/scene.xml, or the renderer's model) or all
+        6-DOF (models/scene6.xml unless the renderer was given a model).
         """
         if self._pool is None:
             raise RenderError("VideoRenderer.write called outside its 'with' block")
-        job = RenderJob(make_tracks(results, self.settings, titles), self.settings,
-                        self.model_path)
+        settings = settings or self.settings
+        tracks = make_tracks(results, settings, titles)
+        if len({t.dof for t in tracks}) > 1:
+            raise RenderError("cannot show planar and 6-DOF results in one video")
+        job = RenderJob(tracks, settings, self.model_path)
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         mediapy.set_ffmpeg(ffmpeg_exe())
         with atomic_path(path) as tmp:
             job = dataclasses.replace(job, partial_output=str(tmp))
             try:
-                with mediapy.VideoWriter(tmp, shape=job.shape, fps=self.settings.fps,
-                                         codec=CODEC, crf=self.settings.crf,
+                with mediapy.VideoWriter(tmp, shape=job.shape, fps=settings.fps,
+                                         codec=CODEC, crf=settings.crf,
                                          ffmpeg_args=[*_FFMPEG_ARGS, "-preset",
-                                                      self.settings.preset]) as writer:
+                                                      settings.preset]) as writer:
                     self._encode(job, writer, progress)
             except RuntimeError as exc:
                 raise RenderError(f"encoding {path} failed: {exc}") from exc
         return path
 
     def _encode(self, job: RenderJob, writer, progress) -> None:
-        step = self.settings.chunk
+        step = job.settings.chunk
         bounds = [(a, min(a + step, job.n_frames)) for a in range(0, job.n_frames, step)]
         ahead = 2 * self.settings.n_workers
         pending: collections.deque = collections.deque()

@@ -35,18 +35,23 @@ class RenderJob:
         return int(self.tracks[0].t.shape[0])
 
     @property
+    def dof(self) -> int:
+        """3 (the planar vehicle, models/scene.xml) or 6 (the free one, scene6.xml)."""
+        return self.tracks[0].dof
+
+    @property
     def shape(self) -> tuple[int, int]:
         """(height, width) of a frame: the panes side by side."""
         return self.settings.height, self.settings.width * len(self.tracks)
 
 
 def _renderer(job: RenderJob) -> FrameRenderer:
-    key = (job.settings, len(job.tracks), job.model_path)
+    key = (job.settings, len(job.tracks), job.model_path, job.dof)
     if key not in _CACHE:
         for old in _CACHE.values():
             old.close()
         _CACHE.clear()
-        _CACHE[key] = FrameRenderer(job.settings, len(job.tracks), job.model_path)
+        _CACHE[key] = FrameRenderer(job.settings, len(job.tracks), job.model_path, job.dof)
     return _CACHE[key]
 
 

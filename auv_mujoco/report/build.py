@@ -11,6 +11,7 @@ from auv_mujoco.report.document import Block, Figure, Heading, Text, Video, to_m
 from auv_mujoco.report.fig5 import Fig5Reading, explanation, fig5_readings
 from auv_mujoco.report.html import to_html
 from auv_mujoco.report.readings import readings_table, scenario_table
+from auv_mujoco.report.six_dof import six_dof_blocks
 from auv_mujoco.report.tables import (
     chattering_table,
     claims_table,
@@ -40,6 +41,9 @@ FIGURE_CAPTIONS = {
                        "engine) and the distance between engines (log axis, floored at "
                        "1e-12 m), per controller.",
     "baselines": "{controls}: tracking error against chattering, and |e| over time.",
+    "six_dof_attitude": "The plane released: depth z, roll and pitch of each 6-DOF case.",
+    "six_dof_errors": "Planar tracking error |e|, e_x and e_y: the planar run against each "
+                      "6-DOF case.",
 }
 ENGINE_NAMES = {"analytic": "the analytic Table 1 model",
                 "mujoco": "MuJoCo (Table 1 hydrodynamics)",
@@ -108,6 +112,7 @@ def build_blocks(study: Study, figures: dict[str, list[Path]], videos: list[tupl
         Heading("Runs"), metrics_table(study), chattering_table(study),
         Heading("Engines"), *_nonempty(cross_validation_table(study), fluid_table(study)),
         Heading("Disturbance"), *_nonempty(noise_table(study)),
+        *six_dof_blocks(study),
     ]
     if figures:
         blocks.append(Heading("Figures"))

@@ -31,8 +31,12 @@ DESCRIPTION = """\
 Run the study: the paper's scenario (Section 6) for each controller on each engine, plus
 the fluid variant (MuJoCo's own fluid model), the noise run (FSMC and hybrid at a larger
 disturbance sigma, against sigma = 0: the Fig. 7 robustness study) and the hybrid with a
-boundary layer. Writes trajectories, metrics, figures and a report (HTML + Markdown, with
-a claims audit) under the output directory, and a side-by-side FSMC | hybrid video.
+boundary layer; then the 6-DOF study: the hybrid on MuJoCo's vehicle free in six degrees
+of freedom with the plane released, with the thrust line 0.1 m below the centre of
+gravity and in a current, each against its planar run. Writes trajectories, metrics,
+figures and a report (HTML + Markdown, with a claims audit and a verdict on the planar
+model) under the output directory, a side-by-side FSMC | hybrid video and a video of a
+6-DOF run seen from astern.
 
 With no arguments this is the main job (about 100 simulated seconds per run)."""
 
@@ -41,6 +45,7 @@ examples:
   python -m auv_mujoco.run
   python -m auv_mujoco.run --engine analytic --controller hybrid --duration 100 --out runs/h
   python -m auv_mujoco.run --duration 20 --no-video --out runs/quick
+  python -m auv_mujoco.run --dof 6 --six-dof-controller fsmc,hybrid --out runs/six
   python -m auv_mujoco.run --speed 20 --width 480 --height 360 --camera overview"""
 
 # ConfigError fields raised by the dataclasses -> the option a user would fix.
@@ -114,6 +119,13 @@ def _study_options(p: argparse.ArgumentParser) -> None:
                    "fluid model (default hybrid when --engine has mujoco)")
     g.add_argument("--no-sat", action="store_true",
                    help="skip the hybrid run with a boundary layer sat(s/phi)")
+    g.add_argument("--dof", type=int, choices=(3, 6), default=None,
+                   help="which study: 3 = only the planar study, 6 = only the 6-DOF study "
+                   "(its cases and the planar MuJoCo runs they are compared with) "
+                   "(default: both)")
+    g.add_argument("--six-dof-controller", type=_names(CONTROLLERS), default=None,
+                   metavar="NAME[,NAME...]", help="controllers of the 6-DOF study "
+                   "(default hybrid)")
     g.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
                    help="TOML file with [vehicle], [controller], [scenario]; the options "
                         "above override its scenario")
@@ -138,6 +150,10 @@ def _output_options(p: argparse.ArgumentParser) -> None:
                    help="each run's trajectory: parquet (trajectory.parquet, compact and "
                         "lossless), csv (trajectory.csv) or none (metrics only; the study's "
                         "figures and report are still made) (default parquet)")
+    g.add_argument("--six-dof-format", choices=FORMATS, default="none",
+                   help="the 6-DOF runs' trajectories, as --format (default none: their "
+                   "metrics only, about 9 MB less per run as Parquet; the figures, video "
+                   "and report are still made)")
     g.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -180,6 +196,11 @@ def check_conflicts(args: argparse.Namespace) -> None:
                               ("--videos", args.videos is not None)):
             if given:
                 raise AUVError(f"{option} conflicts with --no-video (which renders no video)")
+    if args.dof == 3 and args.six_dof_controller is not None:
+        raise AUVError("--six-dof-controller conflicts with --dof 3 (which runs no 6-DOF "
+                       "study)")
+    if args.dof == 6 and args.fluid is not None:
+        raise AUVError("--fluid conflicts with --dof 6 (which runs no planar fluid run)")
     if args.fluid and "mujoco" not in args.engine:
         raise AUVError(f"--fluid {','.join(args.fluid)} conflicts with --engine "
                        f"{','.join(args.engine)}: the fluid runs are on MuJoCo (add mujoco "

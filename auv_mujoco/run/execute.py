@@ -49,9 +49,11 @@ def run_one(spec: RunSpec, config: RunConfig, out: Path, format: str = "parquet"
 def run_specs(specs: Sequence[RunSpec], configs: Sequence[RunConfig], out: Path, *,
               workers: int = 1,
               progress: Callable[[RunSpec], None] | None = None,
-              format: str = "parquet") -> list[Result]:
+              format: str | Sequence[str] = "parquet") -> list[Result]:
     """Every run of ``specs`` (longest first over ``workers`` processes), in plan order;
-    :class:`RunsFailed` after all of them if any failed."""
+    :class:`RunsFailed` after all of them if any failed. ``format``: the trajectory
+    format of every run, or one per run."""
+    formats = [format] * len(specs) if isinstance(format, str) else list(format)
     order = sorted(range(len(specs)), key=lambda i: -estimated_cost(specs[i]))
     results: list[Result | None] = [None] * len(specs)
     errors: dict[int, BaseException] = {}
@@ -68,11 +70,11 @@ def run_specs(specs: Sequence[RunSpec], configs: Sequence[RunConfig], out: Path,
 
     if workers <= 1 or len(specs) <= 1:
         for i in order:
-            land(i, lambda i=i: run_one(specs[i], configs[i], out, format))
+            land(i, lambda i=i: run_one(specs[i], configs[i], out, formats[i]))
     else:
         pool = process_pool(min(workers, len(specs)))
         try:
-            futures = {pool.submit(run_one, specs[i], configs[i], out, format): i
+            futures = {pool.submit(run_one, specs[i], configs[i], out, formats[i]): i
                        for i in order}
             for f in as_completed(futures):
                 land(futures[f], f.result)

@@ -39,6 +39,7 @@ from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
 from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS, case_of_role
 from auv_mujoco.study import RunSpec, Study
 
 __all__ = ["Job", "config_error_line", "prepare", "run_job"]
@@ -58,6 +59,8 @@ class Job:
     video_each: bool
     quiet: bool
     format: str = "parquet"
+    six_dof_format: str = "none"
+    dof: int | None = None  # 3: the planar study only, 6: the 6-DOF study only, None: both
     lock: DirectoryLock | None = None
     timings: dict = dataclasses.field(default_factory=dict)
 
@@ -94,7 +97,8 @@ def prepare(args: argparse.Namespace) -> Job:
     check_conflicts(args)
     render = None if args.no_video else render_settings(args)
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
-                       noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat)
+                       noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat,
+                       dof=args.dof, six_dof=args.six_dof_controller or SIX_DOF_CONTROLLERS)
     base = RunConfig.from_options("hybrid", "analytic", **sim_kwargs)
     configs = [spec.config(base) for spec in specs]  # every run checked before the first
     workers = args.workers or os.cpu_count() or 1
@@ -104,7 +108,7 @@ def prepare(args: argparse.Namespace) -> Job:
     videos = None
     if render is not None:
         # The side-by-side FSMC | hybrid video has two panes, every other video one.
-        panes = 2 if {"fsmc", "hybrid"} <= set(args.controller) else 1
+        panes = 2 if {"fsmc", "hybrid"} <= set(args.controller) and args.dof != 6 else 1
         t_end = scenario.n_steps * scenario.dt
         check_video(render, t_end, panes=panes)
         check_mujoco_gl()  # ConfigError naming MUJOCO_GL if MuJoCo refuses its value
@@ -124,7 +128,7 @@ def prepare(args: argparse.Namespace) -> Job:
     return Job(specs=specs, configs=configs, out=out, videos=videos, render=render,
                workers=workers, figures=not args.no_figures,
                video_each=args.video_each, quiet=args.quiet, lock=lock,
-               format=args.format)
+               format=args.format, six_dof_format=args.six_dof_format, dof=args.dof)
 
 
 def _bar(job: Job, total: int, desc: str, unit: str) -> tqdm:
@@ -146,7 +150,9 @@ def _simulate(job: Job) -> Study:
     with _bar(job, len(job.specs), "simulate", "run") as bar:
         results = run_specs(job.specs, job.configs, job.out, workers=job.workers,
                             progress=lambda spec: (bar.set_postfix_str(spec.label),
-                                                   bar.update(1)), format=job.format)
+                                                   bar.update(1)),
+                            format=[job.six_dof_format if case_of_role(s.role) else job.format
+                                    for s in job.specs])
     done()
     return Study(job.specs, results)
 
@@ -161,20 +167,41 @@ def _figures(job: Job, study: Study) -> dict[str, list[Path]]:
     return figures
 
 
-def _video_plan(job: Job, study: Study) -> list[tuple[list, list[str], Path, str]]:
-    """(results, titles, path, caption) of each video to render."""
+# The 6-DOF video: this case, seen from this camera of models/auv6.xml (roll and pitch
+# show from astern).
+SIX_DOF_VIDEO_ROLE = "6dof-offset"
+SIX_DOF_VIDEO_CAMERA = "astern"
+
+
+def _video_plan(job: Job, study: Study) -> list[tuple[list, list[str], Path, str, object]]:
+    """(results, titles, path, caption, settings or None) of each video to render."""
     engine = study.first_engine()
     stem = job.out.name
+    plan = _planar_video_plan(job, study, engine, stem) if engine is not None else []
+    six = next(((s, r) for s, r in study if s.role == SIX_DOF_VIDEO_ROLE), None)
+    six = six or next(((s, r) for s, r in study if case_of_role(s.role)), None)
+    if six is not None and job.render is not None:
+        spec, r = six
+        case = case_of_role(spec.role)
+        plan.append(([r], [f"{spec.controller} | 6-DOF"], job.videos / f"{stem}_{spec.label}.mp4",
+                     f"{spec.label}: {case.description}, seen from astern",
+                     job.render.replace(camera=SIX_DOF_VIDEO_CAMERA)))
+    return plan
+
+
+def _planar_video_plan(job: Job, study: Study, engine: str, stem: str) -> list:
+    if job.dof == 6:
+        return []  # the 6-DOF study alone: its planar runs are references, not filmed
     plan = []
     pair = [(c, study.get("paper", engine, c)) for c in ("fsmc", "hybrid")]
     if all(r is not None for _, r in pair):
         plan.append(([r for _, r in pair], [f"FSMC | {engine}", f"hybrid | {engine}"],
                      job.videos / f"{stem}_fsmc_vs_hybrid_{engine}.mp4",
-                     f"FSMC | hybrid side by side ({engine} engine)"))
+                     f"FSMC | hybrid side by side ({engine} engine)", None))
     for spec, r in study:
         if spec.role == "paper" and (job.video_each or not plan):
             plan.append(([r], [f"{spec.controller} | {spec.engine_label}"],
-                         job.videos / f"{stem}_{spec.label}.mp4", f"{spec.label}"))
+                         job.videos / f"{stem}_{spec.label}.mp4", f"{spec.label}", None))
     return plan
 
 
@@ -183,13 +210,13 @@ def _videos(job: Job, study: Study) -> list[tuple[Path, str]]:
         return []
     done = _timed(job, "videos")
     plan = _video_plan(job, study)
-    total = sum(_n_frames(results, job.render) for results, *_ in plan)
+    total = sum(_n_frames(results, s or job.render) for results, _, _, _, s in plan)
     written = []
     with _bar(job, total, "videos", "frame") as bar, VideoRenderer(job.render) as renderer:
-        for results, titles, path, caption in plan:
+        for results, titles, path, caption, settings in plan:
             bar.set_postfix_str(path.name)
-            written.append((renderer.write(results, path, titles=titles, progress=bar.update),
-                            caption))
+            written.append((renderer.write(results, path, titles=titles, progress=bar.update,
+                                           settings=settings), caption))
     done()
     return written
 

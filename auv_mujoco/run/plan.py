@@ -7,6 +7,8 @@ from collections.abc import Sequence
 
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.studies.six_dof import CASES as SIX_DOF_CASES
+from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS
 from auv_mujoco.study import RunSpec
 
 __all__ = ["NOISE_CONTROLLERS", "available_memory", "check_memory", "estimated_cost",
@@ -16,12 +18,16 @@ NOISE_CONTROLLERS = ("fsmc", "hybrid")  # the paper's Fig. 7 compares these two
 # Relative cost of a run (for scheduling the longest first), per engine label.
 _ENGINE_COST = {"analytic": 1.0, "mujoco": 3.0, "mujoco-fluid": 3.0}  # measured, compiled loops
 _CONTROLLER_COST = {"pd": 0.3}
+_SIX_DOF_COST = 1.4  # a 6-DOF run against its planar run (MuJoCo, compiled loops)
 
 
 def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: float,
                noise_run: float = 10.0, fluid: Sequence[str] | None = None,
-               sat: bool = True) -> list[RunSpec]:
+               sat: bool = True, dof: int | None = None,
+               six_dof: Sequence[str] = SIX_DOF_CONTROLLERS) -> list[RunSpec]:
     """The runs of a study, in report order.
+
+    The planar study (``dof`` None or 3):
 
     - ``paper``: every controller on every engine at the paper's ``noise`` sigma;
     - ``fluid`` controllers also on MuJoCo with ``hydrodynamics="fluid"`` (None: the
@@ -29,7 +35,28 @@ def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: flo
     - the noise run, when ``noise_run > 0``: FSMC and hybrid (those selected) at
       sigma = ``noise_run`` and at sigma = 0, on the analytic engine if selected;
     - with ``sat``, the hybrid with ``switching="sat"`` (boundary layer) at ``noise``.
+
+    The 6-DOF study (``dof`` None or 6): each ``six_dof`` controller in every case of
+    :data:`auv_mujoco.studies.six_dof.CASES`, on MuJoCo if ``engines`` has it (else the
+    first engine), after the planar ``paper`` run it is compared with (added if the
+    planar study does not have it).
     """
+    specs: list[RunSpec] = []
+    if dof in (None, 3):
+        specs += _planar_specs(controllers, engines, noise=noise, noise_run=noise_run,
+                               fluid=fluid, sat=sat)
+    if dof in (None, 6) and six_dof:
+        engine6 = "mujoco" if "mujoco" in engines else engines[0]
+        for c in six_dof:
+            planar = RunSpec(c, engine6, noise, "paper")
+            if planar not in specs:
+                specs.append(planar)
+        specs += [RunSpec(c, engine6, noise, case.role, case.spec_options())
+                  for c in six_dof for case in SIX_DOF_CASES]
+    return specs
+
+
+def _planar_specs(controllers, engines, *, noise, noise_run, fluid, sat) -> list[RunSpec]:
     specs = [RunSpec(c, e, noise, "paper") for e in engines for c in controllers]
     if fluid is None:
         fluid = ("hybrid",) if "mujoco" in engines and "hybrid" in controllers else ()
@@ -47,7 +74,9 @@ def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: flo
 
 def estimated_cost(spec: RunSpec) -> float:
     """A relative cost, to start the longest runs first."""
-    return _ENGINE_COST.get(spec.engine_label, 10.0) * _CONTROLLER_COST.get(spec.controller, 1.0)
+    six = _SIX_DOF_COST if dict(spec.options).get("dof") == 6 else 1.0
+    return (_ENGINE_COST.get(spec.engine_label, 10.0) * _CONTROLLER_COST.get(spec.controller, 1.0)
+            * six)
 
 
 # Peak memory of a job (resident set of the main process and its simulation processes),

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from auv_mujoco.metrics import rms_error_norm
 from auv_mujoco.report import audit
+from auv_mujoco.studies.six_dof import adequacy, six_dof_rows
 from auv_mujoco.study import Study
 
 __all__ = ["summary_lines"]
@@ -29,6 +30,17 @@ def summary_lines(study: Study, job, paths: dict[str, Path], videos) -> list[str
               for s, m, q in zip(study.specs, study.metrics, study.steady, strict=True)]
     lines += ["", "claims audit (computed from the metrics):"]
     lines += [f"  {v.verdict:35s} {v.claim}" for v in audit(study)]
+    rows = six_dof_rows(study)
+    if rows:
+        lines += ["", "the plane released (6-DOF, against the planar run):",
+                  f"  {'run':28s} {'max|z| [m]':>11s} {'max|roll| [deg]':>16s} "
+                  f"{'max|pitch| [deg]':>17s} {'RMS ratio':>10s} {'max err diff [m]':>17s}"]
+        lines += [f"  {s.label:28s} {m['max_abs_z']:11.4g} {m['max_abs_roll_deg']:16.4g} "
+                  f"{m['max_abs_pitch_deg']:17.4g} {m['rms_ratio']:10.4g} "
+                  f"{m['max_error_diff']:17.4g}" for _, s, m in rows]
+        verdict = adequacy([(s.label, m) for _, s, m in rows])
+        lines.append(f"  the planar model is {verdict.verdict} for these controllers "
+                     f"({verdict.thresholds.text()})")
     lines += ["", f"report:  {paths['html']}  (and {paths['md'].name})"]
     lines += [f"video:   {p}" for p, _ in videos]
     t = job.timings

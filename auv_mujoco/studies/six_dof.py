@@ -1,0 +1,151 @@
+"""The plane released: the paper's planar laws on the 6-DOF vehicle, against the planar run.
+
+The paper models the AUV in the horizontal plane (x, y, psi). Here the same controller
+drives the vehicle free in six degrees of freedom (depth, roll and pitch held by the
+attitude PD or by restoring alone, as the run's gains say) in three cases
+(:data:`CASES`): the plane released with the thrust on the centre of gravity, a thrust
+line 0.1 m below it, and a current. Each case is measured against the planar run of
+the same controller and engine (:func:`measure`), and :func:`adequacy` turns the
+measurements into a verdict on "the planar model is adequate for these controllers"
+by the thresholds of :class:`AdequacyThresholds`. Everything here is computed from the
+runs' ``metrics.json`` contents, so the numbers can be recomputed from the saved files.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+
+__all__ = ["CASES", "SIX_DOF_CONTROLLERS", "AdequacyThresholds", "Adequacy", "Case",
+           "adequacy", "case_of_role", "measure", "six_dof_rows"]
+
+SIX_DOF_CONTROLLERS = ("hybrid",)  # the default job's 6-DOF runs (FSMC on request)
+
+
+@dataclasses.dataclass(frozen=True)
+class Case:
+    """One 6-DOF case: its study role, a short name, what it is, its simulate() options."""
+
+    role: str
+    name: str
+    description: str
+    options: tuple[tuple[str, object], ...] = ()
+
+    def spec_options(self) -> tuple[tuple[str, object], ...]:
+        """The RunSpec options of this case (``dof=6`` plus the case's own)."""
+        return (("dof", 6), *self.options)
+
+
+CURRENT_CASE = (("speed", 0.2), ("direction", math.pi / 4), ("std", 0.05),
+                ("time_constant", 30.0))
+CASES = (
+    Case("6dof", "released", "plane released, thrust on the centre of gravity"),
+    Case("6dof-offset", "thrust offset", "thrust line 0.1 m below the centre of gravity",
+         (("thrust_offset", (0.0, 0.0, -0.1)),)),
+    Case("6dof-current", "current", "current of 0.2 m/s toward 45 deg, Gauss-Markov "
+         "speed std 0.05 m/s, time constant 30 s", (("current", CURRENT_CASE),)),
+)
+ROLES = tuple(c.role for c in CASES)
+
+
+def case_of_role(role: str) -> Case | None:
+    return next((c for c in CASES if c.role == role), None)
+
+
+@dataclasses.dataclass(frozen=True)
+class AdequacyThresholds:
+    """When the planar model is adequate: in every 6-DOF case the largest depth change
+    stays below ``max_z_m`` [m], the largest roll and pitch below ``max_tilt_deg``
+    [deg], and the RMS planar position error differs from the planar run's by less than
+    ``max_rms_change`` (a fraction: 0.1 = 10 %)."""
+
+    max_z_m: float = 0.05
+    max_tilt_deg: float = 2.0
+    max_rms_change: float = 0.10
+
+    def text(self) -> str:
+        return (f"max |z| < {self.max_z_m:g} m, max |roll| and |pitch| < "
+                f"{self.max_tilt_deg:g} deg, and the RMS position error within "
+                f"{100 * self.max_rms_change:g} % of the planar run's, in every case")
+
+
+def _max_abs_error(m: Mapping) -> float:
+    """The largest |e_x| or |e_y| of a run [m] (from its metrics)."""
+    return max(abs(m[k]) for k in ("e_x_max", "e_x_min", "e_y_max", "e_y_min"))
+
+
+def _rms(m: Mapping) -> float:
+    return math.hypot(m["rms_e_x"], m["rms_e_y"])
+
+
+def measure(planar: Mapping, six: Mapping) -> dict[str, float]:
+    """The 6-DOF run's measurements against its planar run, from both runs' metrics:
+    ``max_abs_z`` [m], ``max_abs_roll_deg``, ``max_abs_pitch_deg`` [deg], ``rms_planar``
+    and ``rms_6dof`` (RMS of |e| on (x, y) [m]), ``rms_ratio`` (6-DOF / planar),
+    ``max_error_planar``, ``max_error_6dof`` (largest |e_x| or |e_y| [m]) and
+    ``max_error_diff`` (6-DOF minus planar [m])."""
+    rp, r6 = _rms(planar), _rms(six)
+    mp, m6 = _max_abs_error(planar), _max_abs_error(six)
+    return {
+        "max_abs_z": float(six["max_abs_z"]),
+        "max_abs_roll_deg": math.degrees(six["max_abs_phi"]),
+        "max_abs_pitch_deg": math.degrees(six["max_abs_theta"]),
+        "rms_planar": rp,
+        "rms_6dof": r6,
+        "rms_ratio": r6 / rp if rp > 0 else math.nan,
+        "max_error_planar": mp,
+        "max_error_6dof": m6,
+        "max_error_diff": m6 - mp,
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class Adequacy:
+    """The verdict: ``adequate`` and, when not, which case broke which threshold."""
+
+    adequate: bool
+    failures: tuple[str, ...]
+    thresholds: AdequacyThresholds
+
+    @property
+    def verdict(self) -> str:
+        return "adequate" if self.adequate else "not adequate"
+
+
+def adequacy(rows: Sequence[tuple[str, Mapping]],
+             thresholds: AdequacyThresholds | None = None) -> Adequacy:
+    """The verdict on "the planar model is adequate for these controllers" from
+    ``rows`` = ``[(name, measure(...)), ...]``: adequate when every row is within
+    every threshold (a NaN, e.g. a planar run without error, is not within). No rows:
+    not adequate (nothing measured)."""
+    th = thresholds or AdequacyThresholds()
+    failures = []
+    for name, m in rows:
+        tilt = max(m["max_abs_roll_deg"], m["max_abs_pitch_deg"])
+        change = abs(m["rms_ratio"] - 1.0)
+        if not m["max_abs_z"] < th.max_z_m:
+            failures.append(f"{name}: max |z| {m['max_abs_z']:.3g} m >= {th.max_z_m:g} m")
+        if not tilt < th.max_tilt_deg:
+            failures.append(f"{name}: max tilt {tilt:.3g} deg >= {th.max_tilt_deg:g} deg")
+        if not change < th.max_rms_change:
+            failures.append(f"{name}: RMS error changes by {100 * change:.3g} % (>= "
+                            f"{100 * th.max_rms_change:g} %)")
+    if not rows:
+        failures.append("no 6-DOF run measured")
+    return Adequacy(not failures, tuple(failures), th)
+
+
+def six_dof_rows(study) -> list[tuple[object, object, dict]]:
+    """``[(case, spec, measure(...))]`` for each 6-DOF run of ``study`` (an
+    :class:`auv_mujoco.study.Study`) whose planar run (role ``paper``, same engine and
+    controller) is in the study too; in plan order."""
+    rows = []
+    for spec, m in zip(study.specs, study.metrics, strict=True):
+        case = case_of_role(spec.role)
+        if case is None:
+            continue
+        planar = study.metrics_of("paper", spec.engine_label, spec.controller)
+        if planar is not None:
+            rows.append((case, spec, measure(planar, m)))
+    return rows
