@@ -26,6 +26,9 @@ run mean anything):
   compiled ``mjcb_passive`` the raw loop does without.
 * ``simulate(hybrid, pure)``: the same closed loop with ``compiled=False`` (pure-Python
   FSMC + GL history per step), for context; the law dominates its cost.
+* ``raw mj_step, 6-DOF`` and ``simulate(hybrid, compiled), 6-DOF``: the same target for
+  the vehicle free in six degrees of freedom (``models/scene6.xml``, ``dof=6``; the
+  compiled loop of ``auv_mujoco/compiled/loop6.py``, attitude regulator included).
 
     python benchmarks/bench_mujoco.py [--steps 20000] [--repeat 3]
 """
@@ -41,17 +44,17 @@ import mujoco
 import numpy as np
 
 from auv_mujoco import AUVParams, simulate
-from auv_mujoco.engines import MujocoEngine
+from auv_mujoco.engines import MujocoEngine, make_engine
 from auv_mujoco.noise import disturbance_sequence
 
 DT = 1e-3
 
 
-def raw_loop(steps: int) -> float:
+def raw_loop(steps: int, dof: int = 3) -> float:
     """Seconds per step of raw mj_step calls on the engine's model (no callback)."""
-    engine = MujocoEngine(AUVParams(), DT)
+    engine = make_engine("mujoco", AUVParams(), DT, dof=dof)
     model, data = engine.model, engine.data
-    data.ctrl[:] = (10.0, 5.0, 1.0)
+    data.ctrl[:3] = (10.0, 5.0, 1.0)
     start = time.perf_counter()
     for _ in range(steps):
         mujoco.mj_step(model, data)
@@ -86,11 +89,12 @@ def engine_loop(steps: int, passive: str, session: bool = True) -> float:
         return (time.perf_counter() - start) / steps
 
 
-def closed_loop(steps: int, compiled: bool) -> float:
+def closed_loop(steps: int, compiled: bool, dof: int = 3) -> float:
     """Seconds per step of simulate("hybrid", "mujoco") (its own loop timer, wall_s)."""
     if not compiled:
         steps = max(steps // 4, 1000)  # the pure-Python law is slow: a shorter run
-    result = simulate("hybrid", "mujoco", duration=steps * DT, dt=DT, compiled=compiled)
+    result = simulate("hybrid", "mujoco", duration=steps * DT, dt=DT, compiled=compiled,
+                      dof=dof)
     return result.metadata["wall_s"] / steps
 
 
@@ -106,9 +110,12 @@ def main() -> None:
             "engine loop (python callback)": lambda n: engine_loop(n, "python"),
             "engine steps alone (no session)": lambda n: engine_loop(n, "compiled", False),
             "simulate(hybrid, compiled)": lambda n: closed_loop(n, True),
-            "simulate(hybrid, pure)": lambda n: closed_loop(n, False)}
+            "simulate(hybrid, pure)": lambda n: closed_loop(n, False),
+            "raw mj_step, 6-DOF": lambda n: raw_loop(n, 6),
+            "simulate(hybrid, compiled), 6-DOF": lambda n: closed_loop(n, True, 6)}
     engine_loop(100, "compiled")  # compile the callback outside the timings
-    closed_loop(100, True)  # load (or compile) the cached loop kernel outside the timings
+    closed_loop(100, True)  # load (or compile) the cached loop kernels outside the timings
+    closed_loop(100, True, 6)
     best = {name: np.inf for name in rows}
     for _ in range(args.repeat):
         for name, run in rows.items():
@@ -124,6 +131,9 @@ def main() -> None:
     print(f"compiled closed loop / raw mj_step = {ratio:.3f} (target >= 0.7: "
           f"{'met' if ratio >= 0.7 else 'NOT met'}); compiled / pure closed loop = "
           f"{best['simulate(hybrid, pure)'] / best['simulate(hybrid, compiled)']:.1f}x")
+    ratio6 = best["raw mj_step, 6-DOF"] / best["simulate(hybrid, compiled), 6-DOF"]
+    print(f"6-DOF compiled closed loop / raw mj_step of the 6-DOF model = {ratio6:.3f} "
+          f"(target >= 0.7: {'met' if ratio6 >= 0.7 else 'NOT met'})")
 
 
 if __name__ == "__main__":

@@ -296,3 +296,19 @@ def test_a_regular_install_carries_every_model_file():
     config = tomllib.loads((root / "pyproject.toml").read_text())
     listed = config["tool"]["setuptools"]["data-files"]["share/auv_mujoco/models"]
     assert sorted(listed) == sorted(f"models/{p.name}" for p in (root / "models").glob("*.xml"))
+
+
+def test_mujoco_turns_a_free_joint_as_the_analytic_step():
+    """One RK4 step of a spinning free body: MuJoCo's attitude is the analytic step's
+    (``h sum b_j w_j + h^2/12 w_1 x w_4``) to rounding, with no force but the
+    gyroscopic one (a MuJoCo whose RK4 moves free joints otherwise fails here first)."""
+    still = dataclasses.replace(P, metacentric_height=0.0)
+    nu0 = (0.0, 0.0, 0.0, 0.3, -0.5, 0.7)
+    a = make_engine("analytic", still, 1e-3, dof=6)
+    m = make_engine("mujoco", still, 1e-3, dof=6)
+    a.reset((0,) * 6, nu0)
+    with m.session():
+        m.reset((0,) * 6, nu0)
+        m.step(np.zeros(6), np.zeros(3))
+    a.step(np.zeros(6), np.zeros(3))
+    assert np.abs(a._x[3:7] - m.data.qpos[3:7]).max() <= 1e-16

@@ -28,8 +28,8 @@ Why this is safe under threads: a row is written only by the thread that claims 
 before that thread's first step with it, and its mjData address is written last and
 cleared first; every other thread compares the address with its own live mjData, which
 no other row can hold. Installation and removal are counted under one lock, so a run
-ending never removes the callback under another run. Tested on MuJoCo 4.0 (Python
-bindings 4.0.1, Linux x86_64); the callback needs only ``mujoco.set_mjcb_passive``.
+ending never removes the callback under another run. Tested on MuJoCo 4.0 and 4.1
+(Python bindings 4.0.1 and 4.1.0, Linux x86_64); the callback needs only ``mujoco.set_mjcb_passive``.
 
 **Warnings.** While any run is active MuJoCo's warnings go to :func:`_on_warning` (logged,
 kept per thread for the error the run raises: :func:`last_warning`); the handler that was
