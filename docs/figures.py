@@ -32,7 +32,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES_JSON = ROOT / "docs" / "figures.json"
-GROUPS = ("model", "study", "readings", "crossval", "fluid", "fluid-open-loop")
+GROUPS = ("model", "study", "readings", "crossval", "fluid", "fluid-open-loop", "six_dof")
 REL_TOL = 0.02  # default: a fresh measurement within 2 % of the stored value
 # Differences at rounding level (the engines' cross-validation, FastGL vs the direct
 # sum): any change in the order of floating-point operations moves them; stored to
@@ -47,6 +47,7 @@ COMMANDS = {
     "fluid": "python -m auv_mujoco.studies.fluid_table",
 }
 COMMANDS["fluid-open-loop"] = COMMANDS["fluid"]
+COMMANDS["six_dof"] = "python -m auv_mujoco.studies.agreement6"
 STUDY_RUNS = {  # label -> (controller, options); the paper scenario: 100 s, 1 ms, 0.1 N
     "fsmc": ("fsmc", {}),
     "hybrid": ("hybrid", {}),
@@ -246,6 +247,14 @@ def measure_fluid_open_loop(values: dict, cache: dict) -> None:
             float(np.abs(r.eta[:, k] - analytic.eta[:, k]).max()) for r in fluid]
 
 
+def measure_six_dof(values: dict) -> None:
+    """The 6-DOF cross-validation and planar reduction (``auv_mujoco.studies.agreement6``)."""
+    from auv_mujoco.studies.agreement6 import measure as agreement
+
+    for label, row in agreement().items():
+        values[f"six_dof.{label}"] = [float(x) for x in row]
+
+
 def measure(groups=GROUPS, progress=None) -> dict:
     """Every figure of ``groups``: name -> float or list of floats."""
     values, cache = {}, {}
@@ -254,7 +263,8 @@ def measure(groups=GROUPS, progress=None) -> dict:
              "readings": lambda: measure_readings(values),
              "crossval": lambda: measure_crossval(values, cache),
              "fluid": lambda: measure_fluid(values, cache),
-             "fluid-open-loop": lambda: measure_fluid_open_loop(values, cache)}
+             "fluid-open-loop": lambda: measure_fluid_open_loop(values, cache),
+             "six_dof": lambda: measure_six_dof(values)}
     for g in groups:
         start = time.perf_counter()
         steps[g]()
@@ -269,7 +279,7 @@ def group_of(name: str) -> str:
 
 def tolerance_of(name: str) -> float:
     """Relative tolerance of figure ``name`` (see ``REL_TOL``, ``ROUNDING_REL_TOL``)."""
-    if group_of(name) == "crossval" or name == "readings.fastgl_vs_direct":
+    if group_of(name) in ("crossval", "six_dof") or name == "readings.fastgl_vs_direct":
         return ROUNDING_REL_TOL
     if name == "readings.coriolis_power":
         return math.inf  # checked as "rounding level": see tests/test_docs.py
@@ -379,12 +389,33 @@ def table_calibration(v: dict) -> str:
             f"{slender:.4g}, angular {angular:.4g} (Kutta and Magnus lift kept at 1, 1).")
 
 
+def table_six_dof(v: dict) -> str:
+    from auv_mujoco.studies.agreement6 import format_table
+
+    return format_table({k.removeprefix("six_dof."): v[k] for k in list(v)
+                         if k.startswith("six_dof.")})
+
+
+def table_out_of_plane(v: dict) -> str:
+    """The 6-DOF vehicle's out-of-plane parameters: code defaults and their rules (not
+    measured: the table is the code's, so it cannot drift from it)."""
+    from auv_mujoco.params import OUT_OF_PLANE, AUVParams
+
+    p = AUVParams()
+    out = ["| parameter | value | unit | source or assumption |", "|---|---|---|---|"]
+    for name, (unit, rule) in OUT_OF_PLANE.items():
+        out.append(f"| `{name}` | {getattr(p, name):g} | {unit} | {rule} |")
+    return "\n".join(out)
+
+
 TABLES = {  # block name -> (document, renderer)
     "study": ("README.md", table_study),
     "crossval": ("README.md", table_crossval),
     "crossval-detail": ("docs/mujoco.md", table_crossval_detail),
     "fluid": ("docs/mujoco.md", table_fluid),
     "calibration": ("docs/mujoco.md", table_calibration),
+    "six-dof": ("docs/six_dof.md", table_six_dof),
+    "out-of-plane": ("docs/six_dof.md", table_out_of_plane),
 }
 
 

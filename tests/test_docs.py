@@ -34,7 +34,10 @@ _spec.loader.exec_module(figures)
 
 DATA = figures.load()
 STORED = {k: e["value"] for k, e in DATA["figures"].items()}
-DEFAULT_GROUPS = tuple(g for g in figures.GROUPS if g != "fluid-open-loop")
+# Re-run under -m slow: the 60 s fluid open loops, and the 6-DOF agreement (~50 s; the
+# same bounds are asserted by tests/test_six_dof.py in the default run).
+SLOW_GROUPS = ("fluid-open-loop", "six_dof")
+DEFAULT_GROUPS = tuple(g for g in figures.GROUPS if g not in SLOW_GROUPS)
 DOCUMENTS = ["README.md", "models/README.md", *sorted(
     str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))]
 
@@ -166,7 +169,7 @@ def _rows(markdown: str) -> dict[str, list[float]]:
 @pytest.mark.slow
 def test_the_package_commands_print_the_documented_tables(capsys):
     """The literal commands the documents name (the default run uses the same calls)."""
-    from auv_mujoco.mujoco import comparison, fluid_table
+    from auv_mujoco.studies import comparison, fluid_table
 
     comparison.main([])
     printed = _rows(capsys.readouterr().out)
@@ -247,3 +250,10 @@ def test_mujoco_speed_section_is_dated_and_listed():
     assert _numbers(prose) - listed - allowed == set()
     out = _printed_strings(ROOT / "benchmarks" / "bench_mujoco.py")
     assert "compiled closed loop / raw mj_step" in out and "steps per loop" in out
+
+
+@pytest.mark.slow
+def test_six_dof_agreement_agrees_with_the_stored_figures():
+    fresh = figures.measure(("six_dof",))
+    bad = _disagreements(fresh, sorted(fresh))
+    assert not bad, "figures drifted (python docs/figures.py --write):\n" + "\n".join(bad)
