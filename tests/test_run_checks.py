@@ -87,21 +87,21 @@ def test_a_job_larger_than_the_memory_available_is_refused(refused, monkeypatch)
     monkeypatch.setattr(plan_module, "available_memory", lambda: 1024 * MIB)
     line = refused(["--duration", "3600", "--workers", "2"])
     assert line == ("error: --duration=3600.0 is invalid: expected a job that fits in memory: "
-                    "12 runs of 3600000 steps each (--duration 3600 s / --dt 0.001 s) on 2 "
-                    "processes need about 7.8 GiB, and 1.0 GiB is available; shorten "
+                    "16 runs of 3600000 steps each (--duration 3600 s / --dt 0.001 s) on 2 "
+                    "processes need about 11.2 GiB, and 1.0 GiB is available; shorten "
                     "--duration, raise --dt, lower --workers or run fewer runs")
 
 
 def test_the_largest_scenario_is_refused_on_this_machine(refused):
     line = refused(["--duration", "50000", "--workers", "1"])  # 5e7 steps: ~100 GiB
     assert line.startswith("error: --duration=50000.0 is invalid: expected a job that fits "
-                           "in memory: 12 runs of 50000000 steps each")
+                           "in memory: 16 runs of 50000000 steps each")
 
 
 def test_memory_estimate_matches_the_measured_jobs():
     """Measured peaks (RSS of the process tree) of the default study: 1 process 235 /
     390 / 729 MiB, 2 processes 588 / 811 / 1243 MiB at 1 / 100 / 300 s."""
-    specs = plan_study(("fsmc", "hybrid", "pd"), ("analytic", "mujoco"), noise=0.1)
+    specs = plan_study(("fsmc", "hybrid", "pd"), ("analytic", "mujoco"), noise=0.1, dof=3)
     for workers, measured in ((1, (235, 390, 729)), (2, (588, 811, 1243))):
         for seconds, mib in zip((1, 100, 300), measured, strict=True):
             estimate = estimated_peak_bytes(specs, seconds * 1000, workers) / MIB
@@ -200,7 +200,7 @@ def test_an_invalid_mujoco_gl_only_matters_for_videos(tmp_path):
     proc = _run_cli(["--help"], tmp_path)
     assert proc.returncode == 0 and "--no-video" in proc.stdout and not proc.stderr
     proc = _run_cli(["--duration", "0.01", "--controller", "hybrid", "--noise-run", "0",
-                     "--no-sat", "--fluid", "none", "--workers", "2", "--no-video",
+                     "--no-sat", "--fluid", "none", "--dof", "3", "--workers", "2", "--no-video",
                      "--no-figures", "--quiet", "--out", "ok"], tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert {p.name for p in (tmp_path / "ok").iterdir() if p.is_dir()} == {

@@ -72,11 +72,13 @@ def test_study_json_lists_every_run_with_its_saved_metrics(job):
                       "mujoco-hybrid", "mujoco-pd", "mujoco-fluid-hybrid",
                       "analytic-fsmc-sigma0", "analytic-fsmc-sigma10",
                       "analytic-hybrid-sigma0", "analytic-hybrid-sigma10", "analytic-hybrid-sat",
-                      "mujoco-hybrid-6dof", "mujoco-hybrid-6dof-offset",
-                      "mujoco-hybrid-6dof-current"]
+                      "mujoco-hybrid-planar-current", "mujoco-hybrid-6dof",
+                      "mujoco-hybrid-6dof-offset", "mujoco-hybrid-6dof-current"]
     for label in labels:
-        if "-6dof" in label:  # the 6-DOF runs keep metrics only (--six-dof-format none)
-            assert json.loads((out / label / "metrics.json").read_text())["max_abs_z"] >= 0
+        if "-6dof" in label or "-planar-current" in label:  # the 6-DOF study keeps
+            metrics = json.loads((out / label / "metrics.json").read_text())  # metrics only
+            assert not list((out / label).glob("trajectory.*"))
+            assert ("max_abs_z" in metrics) == ("-6dof" in label)
             continue
         r = Result.load(out / label)
         assert r.t[-1] == pytest.approx(1.0)

@@ -312,3 +312,15 @@ def test_mujoco_turns_a_free_joint_as_the_analytic_step():
         m.step(np.zeros(6), np.zeros(3))
     a.step(np.zeros(6), np.zeros(3))
     assert np.abs(a._x[3:7] - m.data.qpos[3:7]).max() <= 1e-16
+
+
+@pytest.mark.parametrize("engine, options", [("analytic", {}), ("mujoco", {}),
+                                             ("mujoco", {"hydrodynamics": "fluid"})],
+                         ids=["analytic", "mujoco", "fluid"])
+def test_compiled_planar_loop_in_a_current_is_the_pure_loop(engine, options):
+    kw = {"duration": 2.0, "current": CURRENT, **options}
+    fast = simulate("hybrid", engine, compiled=True, **kw)
+    pure = simulate("hybrid", engine, compiled=False, **kw)
+    assert fast.metadata["compiled"] and fast.eta.shape == (2001, 3)
+    for name in ("eta", "nu", "tau"):
+        np.testing.assert_array_equal(getattr(fast, name), getattr(pure, name))

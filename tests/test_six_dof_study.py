@@ -62,8 +62,9 @@ def test_plan_by_dof():
     six = plan_study(("fsmc", "hybrid", "pd"), ("analytic", "mujoco"), noise=0.1, dof=6)
     assert both == planar + [s for s in six if s not in planar]
     assert all(dict(s.options).get("dof") is None for s in planar)
-    assert [s.label for s in six] == ["mujoco-hybrid", "mujoco-hybrid-6dof",
-                                      "mujoco-hybrid-6dof-offset", "mujoco-hybrid-6dof-current"]
+    assert [s.label for s in six] == ["mujoco-hybrid", "mujoco-hybrid-planar-current",
+                                      "mujoco-hybrid-6dof", "mujoco-hybrid-6dof-offset",
+                                      "mujoco-hybrid-6dof-current"]
 
 
 @pytest.mark.parametrize("bad", ["4", "0", "six", "3.0"])
@@ -99,9 +100,10 @@ def six_dir(tmp_path_factory):
 def test_report_numbers_equal_saved_metrics(six_dir):
     md = (six_dir / "report.md").read_text(encoding="utf-8")
     assert "## The plane released (6-DOF)" in md
-    planar = json.loads((six_dir / "mujoco-hybrid" / "metrics.json").read_text())
     rows = []
     for case in CASES:
+        ref = "mujoco-hybrid" + ("" if case.reference == "paper" else f"-{case.reference}")
+        planar = json.loads((six_dir / ref / "metrics.json").read_text())
         label = f"mujoco-hybrid-{case.role}"
         m = measure(planar, json.loads((six_dir / label / "metrics.json").read_text()))
         cells = [label, case.description, *(fmt(m[k]) for k, _ in SIX_DOF_COLUMNS)]
@@ -110,6 +112,7 @@ def test_report_numbers_equal_saved_metrics(six_dir):
         rows.append((label, m))
     verdict = adequacy(rows)
     assert f"{verdict.verdict.upper()} (computed" in md
+    assert "The current itself, on the planar vehicle" in md
     assert "not from the paper" in md and "inertia_x" in md
     for name in ("six_dof_attitude", "six_dof_errors"):
         assert (six_dir / "figures" / f"{name}.png").is_file()

@@ -9,6 +9,7 @@ FFT updates (:meth:`FastGL.commit`). Failed checks are re-raised by the pure loo
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 
 import numpy as np
@@ -79,9 +80,14 @@ def raise_failed_check(status, n, scenario, t, eta, nu, tau):
     raise RuntimeError(f"compiled loop flagged step {n} but the pure check passed")
 
 
-def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
+def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
+             current=None):
     """``simulate._run_loop`` for a compiled law on the analytic engine; ``ready()`` once
-    the kernel is compiled (a call over no step), before the first step."""
+    the kernel is compiled (a call over no step), before the first step. In a
+    ``current`` the plant is the 6-DOF model held in the plane (``AnalyticEngine``):
+    the 6-DOF kernel runs it and the planar columns are returned."""
+    if current is not None:
+        return _planar_in_a_current(ctrl, plant_engine, scenario, E, ready, current)
     n_steps = scenario.n_steps
     t = np.arange(n_steps + 1) * scenario.dt
     eta, nu, tau = (np.empty((n_steps + 1, 3)) for _ in range(3))
@@ -101,6 +107,15 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
         ready()
     run_blocks(n_steps, s.block, s.gls, run_block)
     return t, eta, nu, tau
+
+
+def _planar_in_a_current(ctrl, plant_engine, scenario, E, ready, current):
+    from auv_mujoco.compiled import loop6  # it builds on this module
+
+    free = dataclasses.replace(scenario, dof=6)
+    t, eta, nu, tau = loop6.run_loop(ctrl, plant_engine.free_plant, free, E, ready, current)
+    planar = [0, 1, 5]  # (x, y, psi), (u, v, r), (X, Y, N)
+    return t, eta[:, planar], nu[:, planar], tau[:, planar]
 
 
 def run_blocks(n_steps: int, block: int, gls: list[FastGL], run_block) -> None:

@@ -42,6 +42,7 @@ import numpy as np
 from auv_mujoco.compiled.loop import LawState, raise_failed_check, run_blocks
 from auv_mujoco.laws import control, options, vehicle
 from auv_mujoco.laws.hydro import DISTURBANCE
+from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
 from auv_mujoco.laws.jit import kernel
 from auv_mujoco.mujoco import capi
 from auv_mujoco.scenario import Scenario
@@ -51,16 +52,20 @@ __all__ = ["CLOCK_H", "CLOCK_NOW", "CLOCK_PREV", "MujocoIO", "check_block", "run
 
 # Where the vehicle lives in MuJoCo: the C function, the structs (addresses), and the
 # indices of its coordinates, dofs, actuators and held disturbance E.
-MujocoIO = namedtuple("MujocoIO", "step model data q_x q_y q_yaw d_x d_y d_yaw a_x a_y a_n e")
-# Views of mjData and the loop's clock [s]: time before the latest step, time now, step.
-MujocoArrays = namedtuple("MujocoArrays", "qpos qvel ctrl coef warnings clock")
+# ``w``: 1 when the run has a current (held in MuJoCo's wind), ``c`` where it goes in the
+# coefficients too (-1: nowhere, as for the fluid model, whose medium carries it).
+MujocoIO = namedtuple("MujocoIO",
+                      "step model data q_x q_y q_yaw d_x d_y d_yaw a_x a_y a_n e c w")
+# Views of mjData, MuJoCo's wind (the fluid model's medium velocity) and the loop's clock
+# [s]: time before the latest step, time now, step.
+MujocoArrays = namedtuple("MujocoArrays", "qpos qvel ctrl coef wind warnings clock")
 CLOCK_PREV, CLOCK_NOW, CLOCK_H = range(3)
 
 _call_mj_step = capi.c_call()  # ((void (*)(mjModel*, mjData*)) io.step)(model, data)
 
 
 @kernel(capi.__file__)
-def run_mujoco_steps(n0, n1, t, E, eta, nu, tau, x, mem, nominal, law, path, lim, op,
+def run_mujoco_steps(n0, n1, t, E, C, eta, nu, tau, x, mem, nominal, law, path, lim, op,
                      op_paper, io, mj):
     """Steps n0 .. n1-1: read, record, check, control, ``mj_step`` (in place).
 
@@ -81,6 +86,10 @@ def run_mujoco_steps(n0, n1, t, E, eta, nu, tau, x, mem, nominal, law, path, lim
         if n < n_steps:
             mj.ctrl[io.a_x], mj.ctrl[io.a_y], mj.ctrl[io.a_n] = t_x, t_y, t_n
             mj.coef[io.e], mj.coef[io.e + 1], mj.coef[io.e + 2] = E[n, 0], E[n, 1], E[n, 2]
+            if io.w != 0:  # a current: MuJoCo's wind, and the applied terms' input
+                mj.wind[0], mj.wind[1] = C[n, 0], C[n, 1]
+                if io.c >= 0:
+                    mj.coef[io.c], mj.coef[io.c + 1] = C[n, 0], C[n, 1]
             clock[CLOCK_PREV] = clock[CLOCK_NOW]
             _call_mj_step(io.step, io.model, io.data)
             clock[CLOCK_NOW] = clock[CLOCK_PREV] + clock[CLOCK_H]
@@ -90,11 +99,14 @@ def run_mujoco_steps(n0, n1, t, E, eta, nu, tau, x, mem, nominal, law, path, lim
     return options.OK, n1
 
 
-def _io(engine) -> MujocoIO:
+def _io(engine, current: bool) -> MujocoIO:
     ids = engine.ids
+    in_current = engine.forces.vehicle == capi.PLANAR_CURRENT
     return MujocoIO(capi.mj_step_address(), capi.address(engine.model),
                     capi.address(engine.data), *map(int, ids.qpos), *map(int, ids.dof),
-                    *map(int, ids.actuators), DISTURBANCE.start)
+                    *map(int, ids.actuators),
+                    DISTURBANCE6.start if in_current else DISTURBANCE.start,
+                    CURRENT6.start if in_current else -1, int(current))
 
 
 def check_block(engine, clock, stepped: bool) -> None:
@@ -107,8 +119,10 @@ def check_block(engine, clock, stepped: bool) -> None:
                            f"{float(clock[CLOCK_NOW])!r}: mjData was reset without a warning")
 
 
-def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
-    """``simulate._run_loop`` for a compiled law on the MuJoCo engine."""
+def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
+             current=None):
+    """``simulate._run_loop`` for a compiled law on the MuJoCo engine (``current``: the
+    held earth-frame current, (n_steps, 2), or None)."""
     n_steps = scenario.n_steps
     t = np.arange(n_steps + 1) * scenario.dt
     eta, nu, tau = (np.empty((n_steps + 1, 3)) for _ in range(3))
@@ -119,11 +133,12 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None):
     data = plant_engine.data
     clock = np.array([data.time, data.time, plant_engine.model.opt.timestep])
     mj = MujocoArrays(data.qpos, data.qvel, data.ctrl, plant_engine.forces.coefficients,
-                      data.warning.number, clock)
-    io = _io(plant_engine)
+                      plant_engine.model.opt.wind, data.warning.number, clock)
+    io = _io(plant_engine, current is not None)
+    C = (np.zeros((1, 2)) if current is None else np.ascontiguousarray(current, dtype=float))
 
     def run_block(n, stop):
-        status, bad = run_mujoco_steps(n, stop, t, E, eta, nu, tau, x, s.memory, s.nominal,
+        status, bad = run_mujoco_steps(n, stop, t, E, C, eta, nu, tau, x, s.memory, s.nominal,
                                        s.law, s.path, s.limits, *s.operators, io, mj)
         if status == options.MUJOCO:
             plant_engine.check_step(float(clock[CLOCK_PREV]))

@@ -47,13 +47,11 @@ def available() -> bool:
 
 def unsupported_reason(ctrl, plant_engine, current=None) -> str | None:
     """None if the compiled loop can run ``ctrl`` on ``plant_engine`` (with the
-    ``current`` sequence or None), else why not."""
+    ``current`` sequence or None: every engine of ours takes one), else why not."""
     if not available():
         return "numba is not installed"
     if isinstance(ctrl, SixDof):
         ctrl = ctrl.planar
-    elif getattr(plant_engine, "dof", 3) == 3 and current is not None:
-        return "a run with a current takes the pure loop on the planar vehicle"
     module = loop_module(plant_engine)
     if module is None:
         names = ", ".join(map(repr, LOOPS))

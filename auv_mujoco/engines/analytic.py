@@ -33,6 +33,11 @@ class AnalyticEngine(Engine):
         super().__init__(params, dt, **options)
         self._free = AnalyticEngine6(params, dt) if current else None
 
+    @property
+    def free_plant(self):
+        """The 6-DOF plant that carries the vehicle in a current (None in still water)."""
+        return self._free
+
     def reset(self, eta0, nu0):
         if self._free is not None:
             e, n = [float(v) for v in eta0], [float(v) for v in nu0]

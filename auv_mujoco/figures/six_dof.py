@@ -14,12 +14,13 @@ from auv_mujoco.study import Study
 __all__ = ["CASE_COLORS", "six_dof_runs"]
 
 CASE_COLORS = {"6dof": "#1f77b4", "6dof-offset": "#d62728", "6dof-current": "#2ca02c",
-               "paper": "black"}
+               "paper": "black", "planar-current": "#2ca02c"}
 
 
 def six_dof_runs(study: Study) -> list[tuple[str, object, list[tuple[object, object]]]]:
     """``[(controller, planar Result, [(case, 6-DOF Result), ...])]`` for each controller
-    of the study's 6-DOF runs whose planar run is in the study."""
+    of the study's 6-DOF runs whose planar run is in the study (the planar Result of
+    the still water; :func:`planar_references` has the others)."""
     out = []
     for spec, _ in study:
         if case_of_role(spec.role) is None:
@@ -33,6 +34,12 @@ def six_dof_runs(study: Study) -> list[tuple[str, object, list[tuple[object, obj
         if planar is not None and cases:
             out.append((spec.controller, planar, cases))
     return out
+
+
+def _engine_of(study: Study, case, controller: str) -> str | None:
+    """The engine label of ``controller``'s run of ``case`` in ``study``."""
+    return next((spec.engine_label for spec, _ in study
+                 if spec.role == case.role and spec.controller == controller), None)
 
 
 @register_figure("six_dof_attitude")
@@ -69,10 +76,14 @@ def six_dof_errors(study: Study) -> Figure | None:
         return None
     fig, axes = new_figure(3, len(runs), width=5.0 * len(runs) + 1.0, sharex=True)
     for j, (controller, planar, cases) in enumerate(runs):
-        series = [("planar", "paper", planar)] + [(c.name, c.role, r) for c, r in cases]
+        refs = [(f"planar, {c.name}", c.reference,
+                 study.get(c.reference, _engine_of(study, c, controller), controller))
+                for c, _ in cases if c.reference != "paper"]
+        series = ([("planar", "paper", planar)] + [r for r in refs if r[2] is not None]
+                  + [(c.name, c.role, r) for c, r in cases])
         for name, role, r in series:
             e = r.eta_d[:, :2] - r.eta[:, :2]
-            color, ls = CASE_COLORS[role], ("--" if role == "paper" else "-")
+            color, ls = CASE_COLORS[role], ("-" if role.startswith("6dof") else "--")
             axes[0, j].semilogy(*envelope(r.t, np.maximum(np.hypot(*e.T), LOG_FLOOR)),
                                 color=color, ls=ls, lw=1.0, label=name)
             for i in (0, 1):

@@ -122,7 +122,8 @@ def _study_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--dof", type=int, choices=(3, 6), default=None,
                    help="which study: 3 = only the planar study, 6 = only the 6-DOF study "
                    "(its cases and the planar MuJoCo runs they are compared with) "
-                   "(default: both)")
+                   "(default: both; the 6-DOF part then runs when --engine has mujoco, "
+                   "for the hybrid if --controller has it)")
     g.add_argument("--six-dof-controller", type=_names(CONTROLLERS), default=None,
                    metavar="NAME[,NAME...]", help="controllers of the 6-DOF study "
                    "(default hybrid)")

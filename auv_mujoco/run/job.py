@@ -39,7 +39,7 @@ from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
 from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS, case_of_role
+from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS, case_of_role, in_six_dof_study
 from auv_mujoco.study import RunSpec, Study
 
 __all__ = ["Job", "config_error_line", "prepare", "run_job"]
@@ -63,6 +63,19 @@ class Job:
     dof: int | None = None  # 3: the planar study only, 6: the 6-DOF study only, None: both
     lock: DirectoryLock | None = None
     timings: dict = dataclasses.field(default_factory=dict)
+
+
+def _six_dof_controllers(args) -> tuple[str, ...]:
+    """The 6-DOF study's controllers: ``--six-dof-controller``, else for ``--dof 6`` the
+    default ones; with no ``--dof`` (both studies) the default ones among ``--controller``,
+    when ``--engine`` has MuJoCo (a job narrowed to other runs stays as narrow)."""
+    if args.six_dof_controller is not None:
+        return tuple(args.six_dof_controller)
+    if args.dof == 6:
+        return SIX_DOF_CONTROLLERS
+    if "mujoco" not in args.engine:
+        return ()
+    return tuple(c for c in SIX_DOF_CONTROLLERS if c in args.controller)
 
 
 def _sim_kwargs(args: argparse.Namespace) -> dict:
@@ -98,7 +111,7 @@ def prepare(args: argparse.Namespace) -> Job:
     render = None if args.no_video else render_settings(args)
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
                        noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat,
-                       dof=args.dof, six_dof=args.six_dof_controller or SIX_DOF_CONTROLLERS)
+                       dof=args.dof, six_dof=_six_dof_controllers(args))
     base = RunConfig.from_options("hybrid", "analytic", **sim_kwargs)
     configs = [spec.config(base) for spec in specs]  # every run checked before the first
     workers = args.workers or os.cpu_count() or 1
@@ -151,7 +164,8 @@ def _simulate(job: Job) -> Study:
         results = run_specs(job.specs, job.configs, job.out, workers=job.workers,
                             progress=lambda spec: (bar.set_postfix_str(spec.label),
                                                    bar.update(1)),
-                            format=[job.six_dof_format if case_of_role(s.role) else job.format
+                            format=[job.six_dof_format if in_six_dof_study(s.role)
+                                    else job.format
                                     for s in job.specs])
     done()
     return Study(job.specs, results)

@@ -36,21 +36,22 @@ def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: flo
       sigma = ``noise_run`` and at sigma = 0, on the analytic engine if selected;
     - with ``sat``, the hybrid with ``switching="sat"`` (boundary layer) at ``noise``.
 
-    The 6-DOF study (``dof`` None or 6): each ``six_dof`` controller in every case of
-    :data:`auv_mujoco.studies.six_dof.CASES`, on MuJoCo if ``engines`` has it (else the
-    first engine), after the planar ``paper`` run it is compared with (added if the
-    planar study does not have it).
+    The 6-DOF study (``dof`` 6, or None when ``engines`` has MuJoCo): each ``six_dof``
+    controller in every case of :data:`auv_mujoco.studies.six_dof.CASES`, on MuJoCo if
+    ``engines`` has it (else the first engine), after the planar run it is compared with (the ``paper`` run, added if
+    the planar study does not have it, or the planar run in the same current).
     """
     specs: list[RunSpec] = []
     if dof in (None, 3):
         specs += _planar_specs(controllers, engines, noise=noise, noise_run=noise_run,
                                fluid=fluid, sat=sat)
-    if dof in (None, 6) and six_dof:
+    if six_dof and (dof == 6 or (dof is None and "mujoco" in engines)):
         engine6 = "mujoco" if "mujoco" in engines else engines[0]
         for c in six_dof:
-            planar = RunSpec(c, engine6, noise, "paper")
-            if planar not in specs:
-                specs.append(planar)
+            for case in SIX_DOF_CASES:
+                planar = RunSpec(c, engine6, noise, case.reference, case.reference_options)
+                if planar not in specs:
+                    specs.append(planar)
         specs += [RunSpec(c, engine6, noise, case.role, case.spec_options())
                   for c in six_dof for case in SIX_DOF_CASES]
     return specs
@@ -98,6 +99,11 @@ WORKER_PROCESS_BYTES = 200 * 2**20  # each simulation process before its first r
 RUN_BYTES_PER_STEP = 240  # a run being simulated and saved (Result, disturbance, CSV)
 GL_BYTES_PER_STEP = 170  # each fractional operator's history, per run in progress
 HELD_BYTES_PER_STEP = 110  # each finished run, kept for the figures, videos and report
+# A 6-DOF run (hybrid on MuJoCo, 2e5 steps, saved, alone in a fresh process, MuJoCo
+# 4.1.0): 569 B/step against the planar run's 381, so 190 B/step more while it runs;
+# held, its Result has 21 floats a step (t, eta 6, nu 6, eta_d 3, tau 6) against 13.
+SIX_DOF_RUN_BYTES_PER_STEP = 190
+SIX_DOF_HELD_BYTES_PER_STEP = 170
 
 
 def _gl_operators(spec: RunSpec, gains) -> int:
@@ -117,10 +123,16 @@ def estimated_peak_bytes(specs: Sequence[RunSpec], n_steps: int, workers: int,
     parallel = workers > 1 and len(specs) > 1
     at_once = min(workers, len(specs)) if parallel else 1
     per_run = sorted((RUN_BYTES_PER_STEP + GL_BYTES_PER_STEP * _gl_operators(s, gains)
-                      for s in specs), reverse=True)
+                      + SIX_DOF_RUN_BYTES_PER_STEP * _is_6dof(s) for s in specs), reverse=True)
     running = sum(per_run[:at_once])
+    held = sum(SIX_DOF_HELD_BYTES_PER_STEP if _is_6dof(s) else HELD_BYTES_PER_STEP
+               for s in specs)
     processes = MAIN_PROCESS_BYTES + (at_once * WORKER_PROCESS_BYTES if parallel else 0)
-    return processes + n_steps * (running + HELD_BYTES_PER_STEP * len(specs))
+    return processes + n_steps * (running + held)
+
+
+def _is_6dof(spec: RunSpec) -> bool:
+    return dict(spec.options).get("dof") == 6
 
 
 def _meminfo() -> dict[str, int]:

@@ -5,7 +5,10 @@ drives the vehicle free in six degrees of freedom (depth, roll and pitch held by
 attitude PD or by restoring alone, as the run's gains say) in three cases
 (:data:`CASES`): the plane released with the thrust on the centre of gravity, a thrust
 line 0.1 m below it, and a current. Each case is measured against the planar run of
-the same controller and engine (:func:`measure`), and :func:`adequacy` turns the
+the same controller and engine in the same water (:func:`measure`; for the current,
+the planar vehicle in the same current, so what is measured is the 6-DOF vehicle's
+difference, not the current's effect on the planar laws, which the report shows
+beside it), and :func:`adequacy` turns the
 measurements into a verdict on "the planar model is adequate for these controllers"
 by the thresholds of :class:`AdequacyThresholds`. Everything here is computed from the
 runs' ``metrics.json`` contents, so the numbers can be recomputed from the saved files.
@@ -17,20 +20,24 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
-__all__ = ["CASES", "SIX_DOF_CONTROLLERS", "AdequacyThresholds", "Adequacy", "Case",
-           "adequacy", "case_of_role", "measure", "six_dof_rows"]
+__all__ = ["CASES", "REFERENCES", "SIX_DOF_CONTROLLERS", "AdequacyThresholds", "Adequacy", "Case",
+           "adequacy", "case_of_role", "in_six_dof_study", "measure", "six_dof_rows", "tracking_change"]
 
 SIX_DOF_CONTROLLERS = ("hybrid",)  # the default job's 6-DOF runs (FSMC on request)
 
 
 @dataclasses.dataclass(frozen=True)
 class Case:
-    """One 6-DOF case: its study role, a short name, what it is, its simulate() options."""
+    """One 6-DOF case: its study role, a short name, what it is, its simulate() options,
+    and the role of the planar run it is measured against (``reference``, with the
+    ``reference_options`` of that planar run: the same water)."""
 
     role: str
     name: str
     description: str
     options: tuple[tuple[str, object], ...] = ()
+    reference: str = "paper"
+    reference_options: tuple[tuple[str, object], ...] = ()
 
     def spec_options(self) -> tuple[tuple[str, object], ...]:
         """The RunSpec options of this case (``dof=6`` plus the case's own)."""
@@ -44,13 +51,21 @@ CASES = (
     Case("6dof-offset", "thrust offset", "thrust line 0.1 m below the centre of gravity",
          (("thrust_offset", (0.0, 0.0, -0.1)),)),
     Case("6dof-current", "current", "current of 0.2 m/s toward 45 deg, Gauss-Markov "
-         "speed std 0.05 m/s, time constant 30 s", (("current", CURRENT_CASE),)),
+         "speed std 0.05 m/s, time constant 30 s", (("current", CURRENT_CASE),),
+         reference="planar-current", reference_options=(("current", CURRENT_CASE),)),
 )
+REFERENCES = tuple(dict.fromkeys(c.reference for c in CASES if c.reference != "paper"))
 ROLES = tuple(c.role for c in CASES)
 
 
 def case_of_role(role: str) -> Case | None:
     return next((c for c in CASES if c.role == role), None)
+
+
+def in_six_dof_study(role: str) -> bool:
+    """Whether a run of this role belongs to the 6-DOF study alone (a case, or a planar
+    reference no other part of the job has)."""
+    return case_of_role(role) is not None or role in REFERENCES
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,25 +94,26 @@ def _rms(m: Mapping) -> float:
     return math.hypot(m["rms_e_x"], m["rms_e_y"])
 
 
+def tracking_change(planar: Mapping, other: Mapping) -> dict[str, float]:
+    """How run ``other`` tracks against run ``planar``, from both runs' metrics:
+    ``rms_planar`` and ``rms_6dof`` (RMS of |e| on (x, y) [m]; ``other`` is the 6-DOF
+    run in the study), ``rms_ratio`` (other / planar), ``max_error_planar``,
+    ``max_error_6dof`` (largest |e_x| or |e_y| [m]) and ``max_error_diff`` (other minus
+    planar [m])."""
+    rp, r6 = _rms(planar), _rms(other)
+    mp, m6 = _max_abs_error(planar), _max_abs_error(other)
+    return {"rms_planar": rp, "rms_6dof": r6, "rms_ratio": r6 / rp if rp > 0 else math.nan,
+            "max_error_planar": mp, "max_error_6dof": m6, "max_error_diff": m6 - mp}
+
+
 def measure(planar: Mapping, six: Mapping) -> dict[str, float]:
     """The 6-DOF run's measurements against its planar run, from both runs' metrics:
-    ``max_abs_z`` [m], ``max_abs_roll_deg``, ``max_abs_pitch_deg`` [deg], ``rms_planar``
-    and ``rms_6dof`` (RMS of |e| on (x, y) [m]), ``rms_ratio`` (6-DOF / planar),
-    ``max_error_planar``, ``max_error_6dof`` (largest |e_x| or |e_y| [m]) and
-    ``max_error_diff`` (6-DOF minus planar [m])."""
-    rp, r6 = _rms(planar), _rms(six)
-    mp, m6 = _max_abs_error(planar), _max_abs_error(six)
-    return {
-        "max_abs_z": float(six["max_abs_z"]),
-        "max_abs_roll_deg": math.degrees(six["max_abs_phi"]),
-        "max_abs_pitch_deg": math.degrees(six["max_abs_theta"]),
-        "rms_planar": rp,
-        "rms_6dof": r6,
-        "rms_ratio": r6 / rp if rp > 0 else math.nan,
-        "max_error_planar": mp,
-        "max_error_6dof": m6,
-        "max_error_diff": m6 - mp,
-    }
+    ``max_abs_z`` [m], ``max_abs_roll_deg``, ``max_abs_pitch_deg`` [deg] and the
+    :func:`tracking_change` keys."""
+    return {"max_abs_z": float(six["max_abs_z"]),
+            "max_abs_roll_deg": math.degrees(six["max_abs_phi"]),
+            "max_abs_pitch_deg": math.degrees(six["max_abs_theta"]),
+            **tracking_change(planar, six)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -138,14 +154,14 @@ def adequacy(rows: Sequence[tuple[str, Mapping]],
 
 def six_dof_rows(study) -> list[tuple[object, object, dict]]:
     """``[(case, spec, measure(...))]`` for each 6-DOF run of ``study`` (an
-    :class:`auv_mujoco.study.Study`) whose planar run (role ``paper``, same engine and
-    controller) is in the study too; in plan order."""
+    :class:`auv_mujoco.study.Study`) whose planar run (role ``case.reference``, same
+    engine and controller) is in the study too; in plan order."""
     rows = []
     for spec, m in zip(study.specs, study.metrics, strict=True):
         case = case_of_role(spec.role)
         if case is None:
             continue
-        planar = study.metrics_of("paper", spec.engine_label, spec.controller)
+        planar = study.metrics_of(case.reference, spec.engine_label, spec.controller)
         if planar is not None:
             rows.append((case, spec, measure(planar, m)))
     return rows
