@@ -19,13 +19,14 @@ from auv_mujoco.studies.six_dof import CASES, AdequacyThresholds, adequacy, meas
 
 def _row(**changes):
     m = {"max_abs_z": 0.01, "max_abs_roll_deg": 0.5, "max_abs_pitch_deg": 0.5,
-         "rms_ratio": 1.05}
+         "rms_ratio": 1.05, "rms_planar": 0.1, "rms_6dof": 0.105}
     m.update(changes)
     return [("case", m)]
 
 
 def test_verdict_flips_at_each_threshold():
-    th = AdequacyThresholds(max_z_m=0.05, max_tilt_deg=2.0, max_rms_change=0.10)
+    th = AdequacyThresholds(max_z_m=0.05, max_tilt_deg=2.0, max_rms_change=0.10,
+                            rms_floor_m=0.001)
     assert adequacy(_row(), th).adequate
     assert not adequacy(_row(max_abs_z=0.05), th).adequate
     assert adequacy(_row(max_abs_z=0.0499), th).adequate
@@ -35,7 +36,12 @@ def test_verdict_flips_at_each_threshold():
     assert not adequacy(_row(rms_ratio=1.1001), th).adequate
     assert not adequacy(_row(rms_ratio=0.89), th).adequate
     assert adequacy(_row(rms_ratio=0.91), th).adequate
-    assert not adequacy(_row(rms_ratio=math.nan), th).adequate
+    assert not adequacy(_row(rms_ratio=math.nan, rms_6dof=math.nan), th).adequate
+    # a change below the floor passes, however large relative to a tiny planar error
+    tiny = {"rms_planar": 2e-4, "rms_6dof": 1.1e-3}
+    assert adequacy(_row(rms_ratio=5.5, **tiny), th).adequate
+    assert not adequacy(_row(rms_ratio=6.5, rms_planar=2e-4, rms_6dof=1.3e-3), th).adequate
+    assert not adequacy(_row(rms_ratio=1.2, rms_6dof=0.12), th).adequate
     assert not adequacy([], th).adequate
     one_bad = _row() + [("other", dict(_row()[0][1], max_abs_z=1.0))]
     verdict = adequacy(one_bad, th)

@@ -72,17 +72,24 @@ def in_six_dof_study(role: str) -> bool:
 class AdequacyThresholds:
     """When the planar model is adequate: in every 6-DOF case the largest depth change
     stays below ``max_z_m`` [m], the largest roll and pitch below ``max_tilt_deg``
-    [deg], and the RMS planar position error differs from the planar run's by less than
-    ``max_rms_change`` (a fraction: 0.1 = 10 %)."""
+    [deg], and the RMS planar position error stays within ``max_rms_change`` (a
+    fraction: 0.1 = 10 %) or within ``rms_floor_m`` [m] of the planar run's.
+
+    Why these: 5 cm of depth is a tenth of the hull's diameter; below 5 deg of tilt the
+    planar laws' projection of body forces on the plane is off by under 0.4 %
+    (1 - cos 5 deg); the floor keeps a change of a fraction of a millimetre on an
+    error that small (the hybrid's) from counting as a change of the tracking."""
 
     max_z_m: float = 0.05
-    max_tilt_deg: float = 2.0
+    max_tilt_deg: float = 5.0
     max_rms_change: float = 0.10
+    rms_floor_m: float = 0.001
 
     def text(self) -> str:
         return (f"max |z| < {self.max_z_m:g} m, max |roll| and |pitch| < "
                 f"{self.max_tilt_deg:g} deg, and the RMS position error within "
-                f"{100 * self.max_rms_change:g} % of the planar run's, in every case")
+                f"{100 * self.max_rms_change:g} % or {1000 * self.rms_floor_m:g} mm of the "
+                "planar run's, in every case")
 
 
 def _max_abs_error(m: Mapping) -> float:
@@ -140,13 +147,15 @@ def adequacy(rows: Sequence[tuple[str, Mapping]],
     for name, m in rows:
         tilt = max(m["max_abs_roll_deg"], m["max_abs_pitch_deg"])
         change = abs(m["rms_ratio"] - 1.0)
+        moved = abs(m["rms_6dof"] - m["rms_planar"])
         if not m["max_abs_z"] < th.max_z_m:
             failures.append(f"{name}: max |z| {m['max_abs_z']:.3g} m >= {th.max_z_m:g} m")
         if not tilt < th.max_tilt_deg:
             failures.append(f"{name}: max tilt {tilt:.3g} deg >= {th.max_tilt_deg:g} deg")
-        if not change < th.max_rms_change:
-            failures.append(f"{name}: RMS error changes by {100 * change:.3g} % (>= "
-                            f"{100 * th.max_rms_change:g} %)")
+        if not (change < th.max_rms_change or moved < th.rms_floor_m):
+            failures.append(f"{name}: RMS error changes by {100 * change:.3g} % and "
+                            f"{1000 * moved:.3g} mm (>= {100 * th.max_rms_change:g} % and "
+                            f"{1000 * th.rms_floor_m:g} mm)")
     if not rows:
         failures.append("no 6-DOF run measured")
     return Adequacy(not failures, tuple(failures), th)
