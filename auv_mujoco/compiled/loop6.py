@@ -18,7 +18,7 @@ from collections import namedtuple
 import numpy as np
 
 from auv_mujoco.compiled.loop import LawState, raise_failed_check, run_blocks
-from auv_mujoco.compiled.mujoco_loop import CLOCK_H, CLOCK_NOW, CLOCK_PREV, check_block
+from auv_mujoco.compiled.mujoco_loop import CLOCK_H, CLOCK_NOW, CLOCK_PREV, finish_block
 from auv_mujoco.laws import control, options, vehicle6
 from auv_mujoco.laws.hydro6 import CURRENT_X, E_X
 from auv_mujoco.laws.jit import kernel
@@ -139,12 +139,7 @@ def _mujoco(engine, eta0, nu0, t, E, C, eta, nu, tau, s, xp, laws, scenario):
 
     def run_block(n, stop):
         status, bad = run_mujoco_steps6(n, stop, t, E, C, eta, nu, tau, s, xp, *laws, io, mj)
-        if status == options.MUJOCO:
-            engine.check_step(float(clock[CLOCK_PREV]))
-            raise RuntimeError(f"compiled loop flagged MuJoCo at step {bad} but "
-                               "the engine's check passed")
-        if status != options.OK:
-            raise_failed_check(status, bad, scenario, t, eta, nu, tau)
-        check_block(engine, clock, min(stop, scenario.n_steps) > n)
+        finish_block(engine, clock, status, bad, scenario, (t, eta, nu, tau),
+                     min(stop, scenario.n_steps) > n)
 
     return run_block, engine.session()

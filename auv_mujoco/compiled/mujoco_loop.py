@@ -47,8 +47,8 @@ from auv_mujoco.laws.jit import kernel
 from auv_mujoco.mujoco import capi
 from auv_mujoco.scenario import Scenario
 
-__all__ = ["CLOCK_H", "CLOCK_NOW", "CLOCK_PREV", "MujocoIO", "check_block", "run_loop",
-           "run_mujoco_steps"]
+__all__ = ["CLOCK_H", "CLOCK_NOW", "CLOCK_PREV", "MujocoIO", "check_block", "finish_block",
+           "run_loop", "run_mujoco_steps"]
 
 # Where the vehicle lives in MuJoCo: the C function, the structs (addresses), and the
 # indices of its coordinates, dofs, actuators and held disturbance E.
@@ -109,6 +109,19 @@ def _io(engine, current: bool) -> MujocoIO:
                     CURRENT6.start if in_current else -1, int(current))
 
 
+def finish_block(engine, clock, status, bad: int, scenario, rows, stepped: bool) -> None:
+    """After a kernel call that ended with ``status`` at step ``bad``: the engine's own
+    error for a MuJoCo warning, the pure loop's for a failed check (on the recorded
+    ``rows`` = (t, eta, nu, tau)), then :func:`check_block`."""
+    if status == options.MUJOCO:
+        engine.check_step(float(clock[CLOCK_PREV]))
+        raise RuntimeError(f"compiled loop flagged MuJoCo at step {bad} but "
+                           "the engine's check passed")
+    if status != options.OK:
+        raise_failed_check(status, bad, scenario, *rows)
+    check_block(engine, clock, stepped)
+
+
 def check_block(engine, clock, stepped: bool) -> None:
     """The engine's post-step check for a block's last step, and MuJoCo's clock intact."""
     if not stepped:
@@ -140,13 +153,8 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
     def run_block(n, stop):
         status, bad = run_mujoco_steps(n, stop, t, E, C, eta, nu, tau, x, s.memory, s.nominal,
                                        s.law, s.path, s.limits, *s.operators, io, mj)
-        if status == options.MUJOCO:
-            plant_engine.check_step(float(clock[CLOCK_PREV]))
-            raise RuntimeError(f"compiled loop flagged MuJoCo at step {bad} but "
-                               "the engine's check passed")
-        if status != options.OK:
-            raise_failed_check(status, bad, scenario, t, eta, nu, tau)
-        check_block(plant_engine, clock, min(stop, n_steps) > n)
+        finish_block(plant_engine, clock, status, bad, scenario, (t, eta, nu, tau),
+                     min(stop, n_steps) > n)
 
     with plant_engine.session():
         run_block(0, 0)  # compile (or load from the cache) before the clock starts

@@ -24,9 +24,9 @@ import numpy as np
 
 from auv_mujoco.engines.base import Engine, register_engine
 from auv_mujoco.errors import ConfigError, DivergenceError
+from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
 from auv_mujoco.laws.vehicle import kinematics, to_body
 from auv_mujoco.mujoco import capi
-from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
 from auv_mujoco.mujoco.hydrodynamics import (
     DISTURBANCE,
     HYDRODYNAMICS,

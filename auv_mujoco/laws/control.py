@@ -36,9 +36,10 @@ from auv_mujoco.laws.reference import reference_xy
 from auv_mujoco.laws.vehicle import earth_a0, state_ok, to_body
 from auv_mujoco.laws.vehicle6 import state_ok as state6_ok
 
-__all__ = ["attitude_tau", "recorded_tau6", "a_continuous", "a_discrete", "a_paper", "clip", "hybrid_force", "offset",
-           "pd_tau", "recorded_tau", "sign", "sliding_force", "sliding_tau", "surface",
-           "switching_force", "to_body", "tracking", "tau", "yaw_and_limits", "yaw_hold"]
+__all__ = ["a_continuous", "a_discrete", "a_paper", "attitude_tau", "clip", "hybrid_force",
+           "offset", "pd_tau", "recorded_tau", "recorded_tau6", "sign", "sliding_force",
+           "sliding_tau", "surface", "switching_force", "tau", "to_body", "tracking",
+           "yaw_and_limits", "yaw_hold"]
 
 
 @law

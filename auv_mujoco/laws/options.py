@@ -3,9 +3,9 @@ the integer codes the compiled laws compare (a choice's index in its tuple)."""
 
 from __future__ import annotations
 
-__all__ = ["ATTITUDE_MODES", "RESTORING", "CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD", "HYBRID_SIGNS",
-           "KINDS", "MUJOCO", "OK", "PD", "REFERENCE_KINDS", "SAT", "SINE", "STATE", "STATUS",
-           "SURFACES", "SWITCHING", "TAU", "YAW_MODES", "code"]
+__all__ = ["ATTITUDE_MODES", "CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD",
+           "HYBRID_SIGNS", "KINDS", "MUJOCO", "OK", "PD", "REFERENCE_KINDS", "RESTORING", "SAT",
+           "SINE", "STATE", "STATUS", "SURFACES", "SWITCHING", "TAU", "YAW_MODES", "code"]
 
 SURFACES = ("rl", "caputo")
 EQUIVALENT_FORMS = ("discrete", "continuous", "paper")

@@ -29,7 +29,8 @@ before that thread's first step with it, and its mjData address is written last 
 cleared first; every other thread compares the address with its own live mjData, which
 no other row can hold. Installation and removal are counted under one lock, so a run
 ending never removes the callback under another run. Tested on MuJoCo 4.0 and 4.1
-(Python bindings 4.0.1 and 4.1.0, Linux x86_64); the callback needs only ``mujoco.set_mjcb_passive``.
+(Python bindings 4.0.1 and 4.1.0, Linux x86_64); the callback needs only
+``mujoco.set_mjcb_passive``.
 
 **Warnings.** While any run is active MuJoCo's warnings go to :func:`_on_warning` (logged,
 kept per thread for the error the run raises: :func:`last_warning`); the handler that was
@@ -56,8 +57,8 @@ import numpy as np
 from auv_mujoco.laws.hydro import COEF_NAMES, applied_force, applied_force_current
 from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
 
-__all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address", "c_call",
-           "last_warning", "library", "mj_step_address", "passive_hook",
+__all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address",
+           "c_call", "last_warning", "library", "mj_step_address", "passive_hook",
            "unavailable_reason", "warnings_captured"]
 
 CAPACITY = 256  # vehicles stepping at once in one process

@@ -21,8 +21,8 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco import capi
 from auv_mujoco.laws.hydro6 import COEF6_NAMES, DISTURBANCE6, applied_force6
+from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.hydrodynamics import (
     COEF_NAMES,
     DISTURBANCE,

@@ -41,12 +41,13 @@ class RenderSettings:
     ``width`` x ``height`` [px] per pane (even numbers, for yuv420p); ``fps`` video
     frames per second; ``speed`` simulated seconds per video second (the reference's
     period is 628 s, so the default 10 is a time-lapse: 100 s become 10 s of video);
-    ``camera`` one of :data:`CAMERAS` (or :data:`SCENE6_CAMERAS`, for 6-DOF results); ``track_distance`` [m] and ``track_elevation``
-    [deg] of the tracking camera; ``workers`` render processes (None: one per core);
-    ``chunk`` frames per task; ``crf`` the H.264 quality (lower is better, larger);
-    ``preset`` the x264 speed preset (``"superfast"`` encodes ~30 % faster into files
-    ~2.5x larger); ``path_segments`` the most line segments drawn for each of the
-    travelled and reference paths.
+    ``camera`` one of :data:`CAMERAS` (or :data:`SCENE6_CAMERAS`, for 6-DOF results);
+    ``track_distance`` [m] and ``track_elevation`` [deg] of the tracking camera;
+    ``workers`` render processes (None: one per core); ``chunk`` frames per task;
+    ``crf`` the H.264 quality (lower is better, larger); ``preset`` the x264 speed
+    preset (``"superfast"`` encodes ~30 % faster into files ~2.5x larger);
+    ``path_segments`` the most line segments drawn for each of the travelled and
+    reference paths.
     """
 
     width: int = 640

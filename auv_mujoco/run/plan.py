@@ -38,8 +38,9 @@ def plan_study(controllers: Sequence[str], engines: Sequence[str], *, noise: flo
 
     The 6-DOF study (``dof`` 6, or None when ``engines`` has MuJoCo): each ``six_dof``
     controller in every case of :data:`auv_mujoco.studies.six_dof.CASES`, on MuJoCo if
-    ``engines`` has it (else the first engine), after the planar run it is compared with (the ``paper`` run, added if
-    the planar study does not have it, or the planar run in the same current).
+    ``engines`` has it (else the first engine), after the planar run it is compared
+    with (the ``paper`` run, added if the planar study does not have it, or the planar
+    run in the same current).
     """
     specs: list[RunSpec] = []
     if dof in (None, 3):

@@ -20,8 +20,9 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
-__all__ = ["CASES", "REFERENCES", "SIX_DOF_CONTROLLERS", "AdequacyThresholds", "Adequacy", "Case",
-           "adequacy", "case_of_role", "in_six_dof_study", "measure", "six_dof_rows", "tracking_change"]
+__all__ = ["Adequacy", "AdequacyThresholds", "CASES", "Case", "REFERENCES", "SIX_DOF_CONTROLLERS",
+           "adequacy", "case_of_role", "in_six_dof_study", "measure", "six_dof_rows",
+           "tracking_change"]
 
 SIX_DOF_CONTROLLERS = ("hybrid",)  # the default job's 6-DOF runs (FSMC on request)
 

@@ -166,14 +166,7 @@ class Track(AUVTask):
     def get_observation(self, physics):
         """pose (x, y, sin psi, cos psi), velocity nu, reference (x_d, y_d) and its
         derivative, tracking error e_xy (earth frame)."""
-        eta_d, eta_d_dot, _ = self.reference(physics.time())
-        obs = collections.OrderedDict()
-        obs["pose"] = physics.bounded_pose()
-        obs["velocity"] = physics.body_velocity()
-        obs["reference"] = eta_d[:2].copy()
-        obs["reference_velocity"] = eta_d_dot[:2].copy()
-        obs["error"] = self.error(physics, eta_d)
-        return obs
+        return self.tracking_observation(physics)
 
     def get_reward(self, physics):
         return REWARD.position(float(np.hypot(*self.error(physics))))

@@ -17,7 +17,6 @@ the control step.
 
 from __future__ import annotations
 
-import collections
 import math
 
 import mujoco as mj
@@ -139,13 +138,7 @@ class DepthTrack(AUVTask):
         """pose (x, y, sin psi, cos psi, z, sin phi, cos phi, sin theta, cos theta),
         velocity nu (6), reference
         (x_d, y_d) and its derivative, tracking error e_xy (earth frame), depth (z)."""
-        eta_d, eta_d_dot, _ = self.reference(physics.time())
-        obs = collections.OrderedDict()
-        obs["pose"] = physics.bounded_pose()
-        obs["velocity"] = physics.body_velocity()
-        obs["reference"] = eta_d[:2].copy()
-        obs["reference_velocity"] = eta_d_dot[:2].copy()
-        obs["error"] = self.error(physics, eta_d)
+        obs = self.tracking_observation(physics)
         obs["depth"] = np.array([physics.depth()])
         return obs
 

@@ -7,6 +7,7 @@ control step must be a whole number of physics steps (:func:`control_steps`).
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import inspect
 import math
@@ -300,6 +301,19 @@ class AUVTask(base.Task):
         physics.set_state(eta0, np.zeros(len(eta0)))
         physics.set_disturbance(np.zeros(3))
         super().initialize_episode(physics)
+
+    def tracking_observation(self, physics) -> collections.OrderedDict:
+        """The tracking tasks' observation: ``pose`` (the physics' bounded pose),
+        ``velocity`` nu, ``reference`` (x_d, y_d) and ``reference_velocity``, ``error``
+        e_xy (earth frame)."""
+        eta_d, eta_d_dot, _ = self.reference(physics.time())
+        obs = collections.OrderedDict()
+        obs["pose"] = physics.bounded_pose()
+        obs["velocity"] = physics.body_velocity()
+        obs["reference"] = eta_d[:2].copy()
+        obs["reference_velocity"] = eta_d_dot[:2].copy()
+        obs["error"] = self.error(physics, eta_d)
+        return obs
 
     def error(self, physics, eta_d=None) -> np.ndarray:
         """e = eta_d - eta on (x, y), earth frame [m] (Eq. 10)."""
