@@ -44,11 +44,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODULES = ["auv_mujoco/controllers/*.py", "auv_mujoco/dynamics.py",
                    "auv_mujoco/fractional/*.py", "auv_mujoco/mujoco/hydrodynamics.py",
-                   "auv_mujoco/laws/*.py", "auv_mujoco/mujoco/capi.py"]
+                   "auv_mujoco/laws/*.py", "auv_mujoco/mujoco/capi.py",
+                   "auv_mujoco/current.py", "auv_mujoco/mujoco/vehicle6.py"]
 LAWS = ["tests/test_controllers.py"]
 MODEL = ["tests/test_dynamics.py", "tests/test_reference.py"]
 GL = ["tests/test_fractional.py", "tests/test_fast_gl.py"]
 MUJOCO = ["tests/test_hydrodynamics.py"]
+# The 6-DOF laws by hand and the engines against each other (pure loops: no kernel to
+# recompile per mutant).
+SIX = [f"tests/test_six_dof.py::{name}" for name in (
+    "test_surge_alone_is_table1_damping", "test_planar_terms_are_eq_2",
+    "test_restoring_moment_is_b_bg_sin_phi_and_theta", "test_net_buoyancy_lifts_along_earth_z",
+    "test_current_enters_as_relative_velocity", "test_thrust_line_below_the_cg_pitches",
+    "test_attitude_regulator_by_hand", "test_euler_quaternion_round_trip_and_unwrap",
+    "test_roll_oscillates_at_the_metacentric_frequency", "test_energy_decays_without_forces",
+    "test_mujoco_agrees_with_the_analytic_model_open_loop",
+    "test_planar_vehicle_in_a_current_agrees_across_engines",
+    "test_mujoco_turns_a_free_joint_as_the_analytic_step",
+    "test_gauss_markov_current_is_seeded_and_has_its_statistics",
+    "test_bad_6dof_options_name_the_field")]
 DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mutants
     "auv_mujoco/controllers/gains.py": LAWS + ["tests/test_validation.py"],
     "auv_mujoco/controllers/": LAWS,
@@ -58,6 +72,10 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/mujoco/capi.py": MUJOCO + ["tests/test_concurrency.py"],
     "auv_mujoco/laws/hydro.py": MUJOCO,
     "auv_mujoco/laws/jit.py": ["tests/test_laws.py"],
+    "auv_mujoco/laws/vehicle6.py": SIX,
+    "auv_mujoco/laws/hydro6.py": SIX,
+    "auv_mujoco/current.py": SIX,
+    "auv_mujoco/mujoco/vehicle6.py": SIX,
     "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
 }
 FALLBACK_TESTS = MODEL + GL + LAWS + MUJOCO

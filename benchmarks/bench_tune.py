@@ -1,8 +1,8 @@
 """Tuning throughput: trials per second and the share of wall time inside simulation.
 
 A hybrid study at 20 s simulated per trial (the tuner's default scenario), on a fresh
-storage of each kind the tuner supports on one machine (the default journal file, and a
-SQLite file: ``--storage sqlite:///PATH``), in this process (``--workers 0``) and with 1
+storage of each kind the tuner supports on one machine (a journal file,
+``--storage journal:PATH``, and the default SQLite file), in this process (``--workers 0``) and with 1
 and 2 worker processes. For each it prints trials/s, the share of the workers' wall time
 spent inside simulate() (the rest is Optuna's sampler and storage, the objectives,
 process start-up and the claim lock), the overhead per trial, the share of the workers'
@@ -34,7 +34,7 @@ def measure(trials: int, workers: int, duration: float, root: Path, storage: str
             seeds=(0,)):
     out = root / f"{storage}-w{workers}-s{len(seeds)}-n{trials}"
     out.mkdir()
-    url = f"sqlite:///{out / 'study.db'}" if storage == "sqlite" else None  # default
+    url = None if storage == "sqlite" else f"journal:{out / 'study.journal'}"  # None: default
     spec = TuneSpec(trials=trials, workers=workers, duration=duration, confirm=False,
                     out=out, storage=url, seeds=seeds)
     start = time.perf_counter()

@@ -127,14 +127,10 @@ def _complete_count(db: Path) -> int:
         return 0
 
 
-def test_default_storage_is_the_journal_and_an_older_sqlite_study_is_kept(tmp_path):
-    spec = TuneSpec(out=tmp_path / "new")
-    assert spec.storage_url == f"journal:{tmp_path / 'new' / 'study.journal'}"
-    (tmp_path / "old").mkdir()
-    (tmp_path / "old" / "study.db").write_bytes(b"")  # made when SQLite was the default
-    assert TuneSpec(out=tmp_path / "old").storage_url == \
-        f"sqlite:///{tmp_path / 'old' / 'study.db'}"
-    assert TuneSpec(out=tmp_path / "old", storage="journal:x.journal").storage_url == \
+def test_default_storage_is_a_sqlite_file_in_out(tmp_path):
+    assert TuneSpec(out=tmp_path / "new").storage_url == \
+        f"sqlite:///{tmp_path / 'new' / 'study.db'}"
+    assert TuneSpec(out=tmp_path, storage="journal:x.journal").storage_url == \
         "journal:x.journal"
 
 

@@ -7,7 +7,7 @@
 
 Objectives (minimised): tracking (RMS |e| after the transient), chattering (RMS of tau
 above 5 Hz), effort (RMS tau); see :mod:`auv_mujoco.tune.objectives`. The study lives
-in an Optuna storage (a local journal file by default, or any RDB URL) and resumes to
+in an Optuna storage (a SQLite file by default, any RDB URL, or a local journal file) and resumes to
 its total exactly; see :mod:`auv_mujoco.tune.driver`. Command line:
 ``python -m auv_mujoco.tune --help``.
 """

@@ -3,8 +3,8 @@
 Each trial draws the gains of one controller family, simulates the scenario(s) and
 measures three objectives, all minimised: tracking (RMS |e| after the transient [m]),
 chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
-Optuna storage (a local journal file by default, OUT/study.journal; any Optuna RDB URL,
-e.g. sqlite:///OUT/study.db, also works): --trials is the study's total, so rerunning the
+Optuna storage (a SQLite file by default, OUT/study.db; any Optuna RDB URL, or
+journal:PATH, the fastest on one machine): --trials is the study's total, so rerunning the
 same command continues a stopped or killed study to exactly that many finished trials,
 recomputing nothing. --workers
 processes share the storage; several machines can run the same command against one
@@ -85,9 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     add("--seed", type=number("int", 0), help=f"sampler seed (default {D.seed})")
     add("--population", type=number("int", 2),
         help=f"NSGA-II population size (default {D.population})")
-    add("--storage", metavar="URL", help="journal:PATH (a local journal file, the fastest "
-        "on one machine) or an Optuna RDB URL (sqlite:///FILE, postgresql://...) (default "
-        "journal:OUT/study.journal; OUT/study.db where an older SQLite study is there)")
+    add("--storage", metavar="URL", help="an Optuna RDB URL (sqlite:///FILE, "
+        "postgresql://...) or journal:PATH (a local journal file, the fastest on one "
+        "machine) (default sqlite:///OUT/study.db)")
     add("--study", metavar="NAME", help="study name in the storage (default: the family)")
     add("--out", type=path_text, help=f"output directory (default {D.out})")
     add("--engine", help=f"analytic or mujoco (default {D.engine})")

@@ -7,9 +7,9 @@ Three groups of fields:
   ``reference``, ``perturb``, ``t_from``) repeated over ``seeds`` x ``noise`` and
   combined by ``aggregate`` (``mean`` or ``worst``);
 - how: ``sampler`` (``nsga2``, ``tpe``), ``seed``, ``population``, ``trials`` (the
-  study's total), ``workers``, ``storage`` (``journal:PATH`` or an Optuna RDB URL;
-  default the journal file ``out/study.journal``, or ``out/study.db`` where a study
-  made with the earlier SQLite default is there), ``study`` (its name in the storage),
+  study's total), ``workers``, ``storage`` (an Optuna RDB URL, default the SQLite file
+  ``out/study.db``, or ``journal:PATH``, a local journal file), ``study`` (its name in
+  the storage),
   ``out``, ``confirm`` (re-run the best chattering-free hybrid on MuJoCo).
 
 The first two groups are the study's *definition*: stored with the study, and a rerun
@@ -147,15 +147,11 @@ class TuneSpec:
 
     @property
     def storage_url(self) -> str:
-        """``storage``, else the journal file ``out/study.journal`` (the fastest storage
-        on one machine), else, where only ``out/study.db`` exists (a study made when
-        SQLite was the default), that file, so the same command still continues it."""
+        """``storage``, else the SQLite file ``out/study.db`` (``journal:PATH`` is the
+        faster storage for the processes of one machine: docs/tuning.md)."""
         if self.storage is not None:
             return self.storage
-        journal, db = self.out / "study.journal", self.out / "study.db"
-        if db.is_file() and not journal.is_file():
-            return "sqlite:///" + str(db)
-        return "journal:" + str(journal)
+        return "sqlite:///" + str(self.out / "study.db")
 
     @property
     def study_name(self) -> str:
