@@ -1,10 +1,10 @@
 """Tuning throughput: trials per second and the share of wall time inside simulation.
 
 A hybrid study at 20 s simulated per trial (the tuner's default scenario), on a fresh
-storage of each kind the tuner supports on one machine (a journal file,
-``--storage journal:PATH``, and the default SQLite file), in this process
-(``--workers 0``) and with 1 and 2 worker processes. For each it prints trials/s, the share of the workers' wall time
-spent inside simulate() (the rest is Optuna's sampler and storage, the objectives,
+storage of each kind the tuner supports on one machine (a journal file, ``--storage
+journal:PATH``, and the default SQLite file), in this process (``--workers 0``) and with
+1 and 2 worker processes. For each it prints trials/s, the share of the workers' wall
+time spent inside simulate() (the rest is Optuna's sampler and storage, the objectives,
 process start-up and the claim lock), the overhead per trial, the share of the workers'
 own time once started (process start-up and imports excluded: what a long study
 approaches) with that start-up, and the 1,000-trial study's time extrapolated from the
