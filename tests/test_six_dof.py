@@ -57,6 +57,10 @@ def test_net_buoyancy_lifts_along_earth_z():
     heavy = dataclasses.replace(P, buoyancy_ratio=0.9)
     f = law6.forces(vehicle6(heavy), LEVEL, 0, 0, 0, 0, 0, 0, 0, 0)
     assert f[2] == pytest.approx(-0.1 * 185 * 9.81, rel=1e-12)
+    R = law6.rotation(*law6.quaternion(0.3, -0.4, 0.5))  # tilted: k = R^T e_z
+    k = np.array(R).reshape(3, 3).T @ [0.0, 0.0, 1.0]
+    f = law6.forces(vehicle6(heavy), R, 0, 0, 0, 0, 0, 0, 0, 0)
+    np.testing.assert_allclose(f[:3], -0.1 * 185 * 9.81 * k, rtol=1e-12)
 
 
 def test_current_enters_as_relative_velocity():
@@ -88,6 +92,15 @@ def test_attitude_regulator_by_hand():
         (-2 * 0.5 - 3 * 0.3, -5 * 0.1 + 7 * 0.4, 11 * 0.2 - 13 * 0.6))
     free = law_params(dataclasses.replace(g, attitude="restoring"), 1e-3, kind=1, hybrid=1.0)
     assert attitude_tau(free, 0.5, 0.1, -0.2, 0.3, -0.4, 0.6) == (0.0, 0.0, 0.0)
+
+
+def test_quaternion_step_normalises_its_input():
+    unit = np.array([0.0, 0.0, 0.0, *law6.quaternion(0.1, 0.2, 0.3)])
+    scaled = unit.copy()
+    scaled[3:] *= 1.5
+    law6.quat_integrate(unit, 3, 0.3, -0.2, 0.1, 0.01)
+    law6.quat_integrate(scaled, 3, 0.3, -0.2, 0.1, 0.01)
+    np.testing.assert_allclose(scaled, unit, rtol=0, atol=1e-15)
 
 
 def test_euler_quaternion_round_trip_and_unwrap():
@@ -138,6 +151,7 @@ def test_mujoco_agrees_with_the_analytic_model_open_loop(current):
     mj, an = simulate(OpenLoop6(), "mujoco", **kw), simulate(OpenLoop6(), "analytic", **kw)
     assert np.abs(mj.eta[:, :3] - an.eta[:, :3]).max() <= 1e-8
     assert np.abs(mj.eta[:, 3:] - an.eta[:, 3:]).max() <= 1e-8
+    assert np.abs(mj.nu - an.nu).max() <= 1e-8
     assert np.abs(an.eta[:, 2:5]).max() > 1e-2  # it did leave the plane
 
 
@@ -324,3 +338,49 @@ def test_compiled_planar_loop_in_a_current_is_the_pure_loop(engine, options):
     assert fast.metadata["compiled"] and fast.eta.shape == (2001, 3)
     for name in ("eta", "nu", "tau"):
         np.testing.assert_array_equal(getattr(fast, name), getattr(pure, name))
+
+
+def test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco():
+    """In fluid mode MuJoCo's fluid model carries the added mass: no armature, unit
+    gears; a surge command is that force along body x."""
+    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    d = e.ids.dof
+    assert np.all(e.model.dof_armature[d: d + 6] == 0.0)
+    assert np.all(e.model.dof_damping[d: d + 6] == 0.0)
+    t = make_engine("mujoco", P, 1e-3, dof=6)
+    assert t.model.dof_armature[d: d + 6] == pytest.approx([30, 30, 30, 0.5, 30, 30])
+    with e.session():
+        e.reset((0, 0, 0, 0.0, 0.0, 0.6), (0,) * 6)
+        e.apply(np.array([10.0, 0, 0, 0, 0, 0]), (0.0, 0.0, 0.0), (0.0, 0.0))
+        e.forward()
+        np.testing.assert_allclose(e.data.qfrc_actuator[d: d + 3],
+                                   [10 * math.cos(0.6), 10 * math.sin(0.6), 0.0], atol=1e-12)
+
+
+def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():
+    """At rest MuJoCo's fluid model gives no force, so qfrc_passive is the applied terms:
+    B up (earth frame), the moment B r_b x k (body frame) and E (X, Y in the body frame
+    rotated to the earth, N about body z)."""
+    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    phi, theta, psi = 0.1, -0.2, 0.7
+    E = (1.0, 2.0, 3.0)
+    with e.session():
+        e.reset((0, 0, 0, phi, theta, psi), (0,) * 6)
+        e.apply(np.zeros(6), E, (0.0, 0.0))
+        e.forward()
+        frc = e.data.qfrc_passive[:6].copy()
+    R = np.array(law6.rotation(*law6.quaternion(phi, theta, psi))).reshape(3, 3)
+    k = R.T @ [0.0, 0.0, 1.0]
+    b, bg = 185 * 9.81, 0.05
+    np.testing.assert_allclose(frc[:3], R @ [1.0, 2.0, 0.0] + [0.0, 0.0, b], rtol=1e-12)
+    np.testing.assert_allclose(frc[3:], np.cross([0.0, 0.0, bg], b * k) + [0, 0, 3.0],
+                               rtol=1e-12, atol=1e-12)
+
+
+def test_current_bounds_and_the_first_steps():
+    assert Current(std=5.0).std == 5.0
+    with pytest.raises(ConfigError, match="current.std=5.01 is invalid"):
+        Current(std=5.01)
+    c = Current(speed=0.3, std=0.1, time_constant=1.0)
+    two = current_sequence(c, 2, 0.1, seed=0)
+    assert two[0, 0] == 0.3 and two[1, 0] != 0.3  # the speed moves from the second step
