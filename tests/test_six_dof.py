@@ -351,10 +351,37 @@ def test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco():
     assert t.model.dof_armature[d: d + 6] == pytest.approx([30, 30, 30, 0.5, 30, 30])
     with e.session():
         e.reset((0, 0, 0, 0.0, 0.0, 0.6), (0,) * 6)
-        e.apply(np.array([10.0, 0, 0, 0, 0, 0]), (0.0, 0.0, 0.0), (0.0, 0.0))
+        e.apply(np.array([10.0, 20.0, 30.0, 0, 0, 0]), (0.0, 0.0, 0.0), (0.0, 0.0))
         e.forward()
+        c, s = math.cos(0.6), math.sin(0.6)
         np.testing.assert_allclose(e.data.qfrc_actuator[d: d + 3],
-                                   [10 * math.cos(0.6), 10 * math.sin(0.6), 0.0], atol=1e-12)
+                                   [10 * c - 20 * s, 10 * s + 20 * c, 30.0], atol=1e-12)
+    # configure6 owns the free joint's damping, whatever the file says
+    from auv_mujoco.mujoco.vehicle6 import configure6
+
+    t.model.dof_damping[d: d + 6] = 5.0
+    configure6("table1", t.model, t.ids, P, (0.0, 0.0, 0.0))
+    assert np.all(t.model.dof_damping[d: d + 6] == 0.0)
+
+
+def test_the_observed_velocity_is_the_state_s():
+    """nu = (R^T v_earth, w) of the analytic state and of MuJoCo's qvel, every entry."""
+    a = make_engine("analytic", P, 1e-3, dof=6)
+    m = make_engine("mujoco", P, 1e-3, dof=6)
+    tau = np.array([30.0, 20.0, 10.0, 2.0, 3.0, 4.0])
+    a.reset((0,) * 6, (0,) * 6)
+    with m.session():
+        m.reset((0,) * 6, (0,) * 6)
+        for _ in range(200):
+            a.step(tau, np.zeros(3))
+            m.step(tau, np.zeros(3))
+        nu_m = m.state()[1]
+        qvel = m.data.qvel[:6].copy()
+    eta_a, nu_a = a.state()
+    R = np.array(law6.rotation(*a._x[3:7])).reshape(3, 3)
+    np.testing.assert_allclose(nu_a, [*(R.T @ a._x[7:10]), *a._x[10:13]], rtol=1e-14)
+    np.testing.assert_array_equal(nu_m[3:], qvel[3:])
+    assert np.all(np.abs(nu_a) > 1e-4)  # every component moved
 
 
 def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():

@@ -110,9 +110,10 @@ def _set(model, ids: Vehicle6Ids, params: AUVParams, thrust_offset, *, m_ref, sc
 
 
 def configure6(mode: str, model, ids: Vehicle6Ids, params: AUVParams,
-               thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
+               thrust_offset) -> np.ndarray:
     """Write the 6-DOF vehicle into ``model`` for hydrodynamics ``mode`` (one of
-    :data:`HYDRODYNAMICS6`); return the applied terms' coefficients
+    :data:`HYDRODYNAMICS6`), its thrust line through ``thrust_offset`` [m] (body
+    frame, from the centre of gravity); return the applied terms' coefficients
     (:data:`~auv_mujoco.laws.hydro6.COEF6_NAMES`)."""
     if mode == "table1":
         m_ref, scales = table1_scales(params)
