@@ -65,7 +65,8 @@ SIX = [f"tests/test_six_dof.py::{name}" for name in (
     "test_bad_6dof_options_name_the_field", "test_quaternion_step_normalises_its_input",
     "test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco",
     "test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e",
-    "test_current_bounds_and_the_first_steps", "test_the_observed_velocity_is_the_state_s")]
+    "test_current_bounds_and_the_first_steps", "test_the_observed_velocity_is_the_state_s",
+    "test_gauss_markov_steps_by_hand")]
 DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mutants
     "auv_mujoco/controllers/gains.py": LAWS + ["tests/test_validation.py"],
     "auv_mujoco/controllers/": LAWS,

@@ -238,8 +238,9 @@ def test_gauss_markov_current_is_seeded_and_has_its_statistics():
     speed = np.hypot(a[:, 0], a[:, 1])
     assert speed.mean() == pytest.approx(0.3, abs=0.01)
     assert speed.std() == pytest.approx(0.05, rel=0.06)
-    lag = np.corrcoef(speed[:-100], speed[100:])[0, 1]  # 10 s apart: exp(-1)
-    assert lag == pytest.approx(math.exp(-1.0), abs=0.05)
+    for steps in (1, 99):  # odd lags: a sign flip of the recursion shows
+        lag = np.corrcoef(speed[:-steps], speed[steps:])[0, 1]
+        assert lag == pytest.approx(math.exp(-steps * 0.1 / 10.0), abs=0.05)
     assert np.allclose(a[:, 1] / a[:, 0], math.tan(0.5))
     assert current_sequence(None, 10, 0.01, 0) is None
     const = current_sequence(Current(speed=0.2), 5, 0.01, 0)
@@ -378,6 +379,10 @@ def test_the_observed_velocity_is_the_state_s():
         nu_m = m.state()[1]
         qvel = m.data.qvel[:6].copy()
     eta_a, nu_a = a.state()
+    eta_m = m.state()[0]
+    for eta, q in ((eta_a, a._x[:7]), (eta_m, m.data.qpos[:7])):
+        np.testing.assert_array_equal(eta[:3], q[:3])
+        np.testing.assert_allclose(eta[3:], law6.euler(*q[3:7]), rtol=0, atol=1e-15)
     R = np.array(law6.rotation(*a._x[3:7])).reshape(3, 3)
     np.testing.assert_allclose(nu_a, [*(R.T @ a._x[7:10]), *a._x[10:13]], rtol=1e-14)
     np.testing.assert_array_equal(nu_m[3:], qvel[3:])
@@ -402,6 +407,22 @@ def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():
     np.testing.assert_allclose(frc[:3], R @ [1.0, 2.0, 0.0] + [0.0, 0.0, b], rtol=1e-12)
     np.testing.assert_allclose(frc[3:], np.cross([0.0, 0.0, bg], b * k) + [0, 0, 3.0],
                                rtol=1e-12, atol=1e-12)
+
+
+def test_gauss_markov_steps_by_hand():
+    """V_0 = speed, V_n = speed + a (V_(n-1) - speed) + std sqrt(1 - a^2) xi_(n-1), the
+    xi drawn in order from the current's own stream."""
+    from auv_mujoco import current as current_module
+
+    c = Current(speed=0.3, direction=0.0, std=0.1, time_constant=2.0)
+    got = current_sequence(c, 4, 0.5, seed=7)[:, 0]
+    a = math.exp(-0.5 / 2.0)
+    xi = np.random.default_rng(np.random.SeedSequence([7, current_module._STREAM])
+                               ).standard_normal(3)
+    expected = [0.3]
+    for n in range(3):
+        expected.append(0.3 + a * (expected[-1] - 0.3) + 0.1 * math.sqrt(1 - a * a) * xi[n])
+    np.testing.assert_allclose(got, expected, rtol=1e-15)
 
 
 def test_current_bounds_and_the_first_steps():
