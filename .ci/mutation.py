@@ -66,7 +66,9 @@ SIX = [f"tests/test_six_dof.py::{name}" for name in (
     "test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco",
     "test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e",
     "test_current_bounds_and_the_first_steps", "test_the_observed_velocity_is_the_state_s",
-    "test_gauss_markov_steps_by_hand")]
+    "test_gauss_markov_steps_by_hand", "test_each_axis_damps_linearly_plus_quadratically",
+    "test_the_heading_stays_continuous_past_pi",
+    "test_a_new_6dof_engine_holds_no_disturbance_and_no_current")]
 DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mutants
     "auv_mujoco/controllers/gains.py": LAWS + ["tests/test_validation.py"],
     "auv_mujoco/controllers/": LAWS,

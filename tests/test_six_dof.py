@@ -32,6 +32,17 @@ def test_surge_alone_is_table1_damping():
     assert f == pytest.approx((-(70 + 100 * 0.5) * 0.5, 0, 0, 0, 0, 0), abs=1e-15)
 
 
+@pytest.mark.parametrize("axis", range(6))
+def test_each_axis_damps_linearly_plus_quadratically(axis):
+    """One velocity component alone: that axis feels -(lin + quad |x|) x, by hand."""
+    lin = (70, 100, 100, 5, 50, 50)
+    quad = (100, 200, 200, 2, 100, 100)
+    nu = [0.0] * 6
+    nu[axis] = -0.5
+    f = law6.forces(vehicle6(P), LEVEL, *nu, 0.0, 0.0)
+    assert f[axis] == pytest.approx((lin[axis] + quad[axis] * 0.5) * 0.5, rel=1e-14)
+
+
 def test_planar_terms_are_eq_2():
     """In the plane the 6-DOF right-hand side is the 3-DOF model's Eq. 2."""
     u, v, r = 0.7, -0.2, 0.1
@@ -407,6 +418,26 @@ def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():
     np.testing.assert_allclose(frc[:3], R @ [1.0, 2.0, 0.0] + [0.0, 0.0, b], rtol=1e-12)
     np.testing.assert_allclose(frc[3:], np.cross([0.0, 0.0, bg], b * k) + [0, 0, 3.0],
                                rtol=1e-12, atol=1e-12)
+
+
+def test_the_heading_stays_continuous_past_pi():
+    """A steady yaw moment turns the vehicle through more than a full turn: psi is
+    continuous (not wrapped) and the 6-DOF run keeps the planar one's heading."""
+    def turn(t, eta, nu):
+        return np.array([0, 0, 100.0] if len(eta) == 3 else [0, 0, 0, 0, 0, 100.0])
+
+    planar = simulate(turn, "analytic", duration=10.0, noise_std=0.0)
+    free = simulate(turn, "analytic", duration=10.0, noise_std=0.0, dof=6)
+    assert planar.eta[-1, 2] > 2 * math.pi
+    np.testing.assert_allclose(free.eta[:, 5], planar.eta[:, 2], rtol=0, atol=1e-9)
+
+
+def test_a_new_6dof_engine_holds_no_disturbance_and_no_current():
+    from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
+
+    for mode in ("table1", "fluid"):
+        coef = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics=mode).forces.coefficients
+        assert np.all(coef[DISTURBANCE6] == 0.0) and np.all(coef[CURRENT6] == 0.0)
 
 
 def test_gauss_markov_steps_by_hand():
