@@ -23,7 +23,7 @@ from auv_mujoco.laws import control, options, vehicle6
 from auv_mujoco.laws.hydro6 import CURRENT_X, E_X
 from auv_mujoco.laws.jit import kernel
 from auv_mujoco.laws.records import vehicle6 as vehicle6_record
-from auv_mujoco.mujoco import capi
+from auv_mujoco.mujoco import capi, library
 
 __all__ = ["run_loop", "run_mujoco_steps6", "run_steps6"]
 
@@ -134,7 +134,7 @@ def _mujoco(engine, eta0, nu0, t, E, C, eta, nu, tau, s, xp, laws, scenario):
     clock = np.array([data.time, data.time, model.opt.timestep])
     mj = Mujoco6Arrays(data.qpos, data.qvel, data.ctrl, engine.forces.coefficients,
                        model.opt.wind, data.warning.number, clock)
-    io = Mujoco6IO(capi.mj_step_address(), capi.address(model), capi.address(data),
+    io = Mujoco6IO(library.mj_step_address(), capi.address(model), capi.address(data),
                    ids.qpos, ids.dof, *map(int, ids.actuators), E_X, CURRENT_X)
 
     def run_block(n, stop):

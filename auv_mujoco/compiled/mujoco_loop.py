@@ -44,7 +44,7 @@ from auv_mujoco.laws import control, options, vehicle
 from auv_mujoco.laws.hydro import DISTURBANCE
 from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
 from auv_mujoco.laws.jit import kernel
-from auv_mujoco.mujoco import capi
+from auv_mujoco.mujoco import capi, library
 from auv_mujoco.scenario import Scenario
 
 __all__ = ["CLOCK_H", "CLOCK_NOW", "CLOCK_PREV", "MujocoIO", "check_block", "finish_block",
@@ -102,7 +102,7 @@ def run_mujoco_steps(n0, n1, t, E, C, eta, nu, tau, x, mem, nominal, law, path, 
 def _io(engine, current: bool) -> MujocoIO:
     ids = engine.ids
     in_current = engine.forces.vehicle == capi.PLANAR_CURRENT
-    return MujocoIO(capi.mj_step_address(), capi.address(engine.model),
+    return MujocoIO(library.mj_step_address(), capi.address(engine.model),
                     capi.address(engine.data), *map(int, ids.qpos), *map(int, ids.dof),
                     *map(int, ids.actuators),
                     DISTURBANCE6.start if in_current else DISTURBANCE.start,

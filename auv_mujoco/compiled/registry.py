@@ -32,12 +32,12 @@ def loop_module(plant_engine) -> str | None:
 
 def _mujoco_reason(engine) -> str | None:
     """Why the MuJoCo loop cannot step ``engine`` in compiled code (None if it can)."""
-    from auv_mujoco.mujoco import capi
+    from auv_mujoco.mujoco import library
 
     if engine.forces.kind != "compiled":
         return f"passive={engine.forces.kind!r}: the compiled loop needs the compiled " \
                "callback (passive='compiled' or 'auto')"
-    return capi.unavailable_reason()
+    return library.unavailable_reason()
 
 
 def available() -> bool:

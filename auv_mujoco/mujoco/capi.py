@@ -1,8 +1,8 @@
 """The one module that reaches into MuJoCo's process-wide C state.
 
-Three things in MuJoCo are global to a process, not to a model: the ``mjcb_passive``
-callback pointer, the ``mju_user_warning`` handler, and (for the compiled closed loop)
-the address of the C function ``mj_step``. Everything auv_mujoco does with them is here.
+Two things in MuJoCo are global to a process, not to a model: the ``mjcb_passive``
+callback pointer and the ``mju_user_warning`` handler. Everything auv_mujoco does with
+them is here.
 
 **Passive callback.** One compiled callback (a numba ``cfunc``) serves any number of
 vehicles stepping at once, in any threads: it looks the ``mjData`` it is called with up
@@ -36,10 +36,7 @@ ending never removes the callback under another run. Tested on MuJoCo 4.0 and 4.
 kept per thread for the error the run raises: :func:`last_warning`); the handler that was
 there before is restored when the last run ends.
 
-**mj_step.** :func:`mj_step_address` finds ``mj_step`` in the bindings' own libmujoco
-(``libmujoco.so*``, ``libmujoco*.dylib`` or ``mujoco.dll`` beside the bindings). Where it
-cannot be found the compiled MuJoCo closed loop is unavailable and ``simulate`` uses the
-pure loop, which steps through the bindings (:func:`unavailable_reason` says why).
+The C function ``mj_step`` that compiled loops call is found by :mod:`.library`.
 """
 
 from __future__ import annotations
@@ -49,7 +46,6 @@ import ctypes
 import functools
 import logging
 import threading
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -58,8 +54,7 @@ from auv_mujoco.laws.hydro import COEF_NAMES, applied_force, applied_force_curre
 from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
 
 __all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address",
-           "c_call", "last_warning", "library", "mj_step_address", "passive_hook",
-           "unavailable_reason", "warnings_captured"]
+           "c_call", "last_warning", "passive_hook", "warnings_captured"]
 
 CAPACITY = 256  # vehicles stepping at once in one process
 ROW = 11  # int64 per row: mjData address, 8 buffer addresses, a Python hook (or 0), vehicle
@@ -69,7 +64,6 @@ PLANAR, FREE, PLANAR_CURRENT = 0, 1, 2
 TABLE = np.zeros((CAPACITY + 1) * ROW, dtype=np.int64)
 HOOK = ctypes.CFUNCTYPE(None, ctypes.c_int64, ctypes.c_int64)  # void (*)(model, data)
 _TABLE_ADDRESS = int(TABLE.ctypes.data)
-_LIBRARY_GLOBS = ("libmujoco.so*", "libmujoco*.dylib", "mujoco.dll")
 
 _log = logging.getLogger("auv_mujoco.mujoco")
 _lock = threading.Lock()
@@ -293,38 +287,3 @@ def warnings_captured():
             if _warn["active"] == 0:
                 mujoco.set_mju_user_warning(_warn["saved"])
                 _warn["saved"] = None
-
-
-# --- mj_step for compiled loops ---------------------------------------------------------
-
-
-@functools.cache
-def library() -> ctypes.CDLL | None:
-    """The bindings' own libmujoco (dlopen of the loaded file gives its handle), or None."""
-    folder = Path(mujoco.__file__).parent
-    for pattern in _LIBRARY_GLOBS:
-        for path in sorted(folder.glob(pattern)):
-            try:
-                return ctypes.CDLL(str(path))
-            except OSError:
-                continue
-    return None
-
-
-def unavailable_reason() -> str | None:
-    """Why compiled code cannot call ``mj_step`` here (None if it can)."""
-    lib = library()
-    if lib is None:
-        return ("libmujoco was not found beside the MuJoCo bindings ("
-                + ", ".join(_LIBRARY_GLOBS) + ")")
-    if not hasattr(lib, "mj_step"):
-        return "libmujoco exports no mj_step"
-    return None
-
-
-def mj_step_address() -> int:
-    """Machine address of libmujoco's ``mj_step`` (the function ``mujoco.mj_step`` wraps)."""
-    reason = unavailable_reason()
-    if reason is not None:
-        raise RuntimeError(reason)
-    return int(ctypes.cast(library().mj_step, ctypes.c_void_p).value)

@@ -25,12 +25,8 @@ glenv.configure()  # before dm_control's first import: it reads MUJOCO_GL then
 
 from auv_mujoco.errors import ConfigError  # noqa: E402
 from auv_mujoco.suite import auv  # noqa: E402
-from auv_mujoco.suite.common import (  # noqa: E402
-    CONTROL_TIMESTEP,
-    REWARD,
-    THRUST_LIMITS,
-    THRUST_LIMITS6,
-)
+from auv_mujoco.suite.actions import THRUST_LIMITS, THRUST_LIMITS6  # noqa: E402
+from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD  # noqa: E402
 from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
 
 __all__ = [

@@ -28,17 +28,15 @@ from auv_mujoco.mujoco.hydrodynamics import configure
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import CircleReference, SineReference
+from auv_mujoco.suite.actions import THRUST_LIMITS, ThrustLimits, limit_actuators
 from auv_mujoco.suite.auv6 import TIME_LIMIT6, DepthTrack, Physics6
 from auv_mujoco.suite.common import (
     REWARD,
-    THRUST_LIMITS,
     AUVTask,
     HoldReference,
     PassivePhysics,
     Table1Terms,
-    ThrustLimits,
     check_noise,
-    limit_actuators,
     make_environment,
 )
 from auv_mujoco.validation import check_positive

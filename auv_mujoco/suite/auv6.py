@@ -27,15 +27,8 @@ from auv_mujoco.laws.vehicle6 import observe, quaternion, rotation, to_earth
 from auv_mujoco.mujoco import load_model
 from auv_mujoco.mujoco.vehicle6 import DEFAULT_MODEL6, configure6, resolve_ids6
 from auv_mujoco.params import AUVParams
-from auv_mujoco.suite.common import (
-    REWARD,
-    THRUST_LIMITS6,
-    AUVTask,
-    PassivePhysics,
-    Table1Terms,
-    ThrustLimits6,
-    limit_actuators,
-)
+from auv_mujoco.suite.actions import THRUST_LIMITS6, ThrustLimits6, limit_actuators
+from auv_mujoco.suite.common import REWARD, AUVTask, PassivePhysics, Table1Terms
 from auv_mujoco.validation import check_positive
 
 __all__ = ["THRUST_OFFSET", "TIME_LIMIT6", "DepthTrack", "Physics6", "get_model6"]
