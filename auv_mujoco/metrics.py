@@ -17,6 +17,8 @@ import math
 
 import numpy as np
 
+from auv_mujoco.errors import ConfigError
+
 __all__ = ["HF_CUTOFF_HZ", "STEADY_FROM_S", "compute_metrics", "deviation", "fft_length",
            "hf_power_fraction", "hf_rms", "max_abs_error", "out_of_plane_excursions",
            "rms_difference", "rms_error_norm", "steady_metrics", "total_variation_rate",
@@ -93,9 +95,18 @@ def hf_power_fraction(signals: np.ndarray, dt: float, cutoff_hz: float = HF_CUTO
 
 
 def _window_start(t: np.ndarray, t_from: float) -> int:
-    """Index of the first sample with ``t >= t_from`` (``t`` ascending); 0 if none."""
-    start = int(np.searchsorted(t, t_from, side="left"))
-    return 0 if start >= t.shape[0] else start
+    """Index of the first sample with ``t >= t_from`` (``t`` ascending). ``t_from``
+    must be a finite time in ``[t[0], t[-1])``: a window outside the run is refused
+    (a ConfigError naming ``t_from``), never silently replaced by the whole run."""
+    from auv_mujoco.validation import check_finite
+
+    t_from = check_finite("t_from", t_from)
+    t0 = float(t[0]) if t.shape[0] else 0.0
+    t_end = float(t[-1]) if t.shape[0] else 0.0
+    if t.shape[0] < 2 or not t0 <= t_from < t_end:
+        raise ConfigError("t_from", t_from, f"a start of the metrics window in "
+                          f"[{t0:g}, {t_end:g}) s (inside the run)")
+    return int(np.searchsorted(t, t_from, side="left"))
 
 
 def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.ndarray,
@@ -103,8 +114,8 @@ def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.n
     """Error extrema and RMS, control total variation per second and HF power share.
 
     ``e = eta_d - eta`` on (x, y) [m]. ``t_from`` [s] restricts every metric to the
-    steady-state window ``t >= t_from`` (``t`` ascending; the whole run if no sample is
-    that late).
+    steady-state window ``t >= t_from`` (``t`` ascending; ``t_from`` in
+    ``[t[0], t[-1])``, else a ConfigError).
     """
     start = _window_start(t, t_from)
     t, tau = t[start:], tau[start:]

@@ -27,10 +27,18 @@ from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
-from auv_mujoco.validation import check_path, closest_name
+from auv_mujoco.validation import (
+    check_finite,
+    check_int,
+    check_nesting,
+    check_path,
+    closest_name,
+    shown,
+)
 from auv_mujoco.versions import config_hash
 
-__all__ = ["SCHEMA", "RunConfig", "RunParts", "freeze", "pairs", "resolve", "split_options"]
+__all__ = ["CALLABLE_PREFIX", "SCHEMA", "RunConfig", "RunParts", "freeze", "given_options",
+           "pairs", "resolve", "split_options"]
 
 SCHEMA = 1  # bump when the meaning of a stored record changes: it enters every key
 
@@ -51,9 +59,21 @@ def pairs(mapping) -> tuple[tuple[str, object], ...]:
     return tuple(sorted((str(k), freeze(v)) for k, v in items))
 
 
+CALLABLE_PREFIX = "callable:"  # a run of a user's callable controller: recorded, not rerun
+_PAIR_FIELDS = ("perturbation", "vehicle", "gains", "scenario", "engine_options")
+
+
 @dataclasses.dataclass(frozen=True)
 class RunConfig:
-    """The full configuration of one closed-loop run (see the module docstring)."""
+    """The full configuration of one closed-loop run (see the module docstring).
+
+    Every way of building one (the constructor, :meth:`from_dict`, :meth:`from_options`)
+    validates exactly as :func:`auv_mujoco.simulate` does: nothing is coerced (a float
+    seed, a boolean or numeric string for a number are refused), names are checked
+    (the closest valid one is suggested), an option without effect on the run is
+    refused (:mod:`auv_mujoco.vehicles.options`), and the stored form is canonical:
+    only values that differ from the defaults, as the validators return them, so one
+    run has one form and one hash."""
 
     controller: str
     engine: str = "analytic"
@@ -69,14 +89,94 @@ class RunConfig:
     t_from: float = 0.0
 
     def __post_init__(self):
+        scenario, gains = self._normalise()
+        _check_active(self, scenario, gains)
+
+    @classmethod
+    def active(cls, **fields) -> RunConfig:
+        """The run of these fields with the options that have no effect on it left out
+        (instead of refused): what a study or a sweep applying one set of options to
+        runs of several controllers and vehicles runs for each."""
+        probe = object.__new__(cls)
+        for f in dataclasses.fields(cls):
+            value = fields.pop(f.name, f.default)
+            if value is dataclasses.MISSING:
+                raise ConfigError(f"RunConfig.{f.name}", None, "a value")
+            object.__setattr__(probe, f.name, value)
+        if fields:
+            name = sorted(fields)[0]
+            raise ConfigError(f"RunConfig.{name}", fields[name], "a RunConfig field")
+        scenario, gains = probe._normalise()
+        data = {f.name: getattr(probe, f.name) for f in dataclasses.fields(cls)}
+        for found in _inactive(cls, data, scenario, gains):
+            _drop(data, found.field)
+        return cls(**data)
+
+    def _normalise(self):
+        """Validate every field and store its canonical form; returns the run's
+        Scenario and ControllerGains."""
         set_ = object.__setattr__
+        p = "RunConfig."
+        controller = self.controller
+        if not isinstance(controller, str) or not (
+                controller in _controllers() or (controller.startswith(CALLABLE_PREFIX)
+                                                 and len(controller) > len(CALLABLE_PREFIX))):
+            close = closest_name(controller, _controllers()) \
+                if isinstance(controller, str) else None
+            raise ConfigError(p + "controller", controller,
+                              "one of " + ", ".join(map(repr, sorted(_controllers())))
+                              + (f"; did you mean {close!r}?" if close else ""))
+        if not isinstance(self.engine, str) or self.engine not in ENGINES:
+            raise ConfigError(p + "engine", self.engine,
+                              "one of " + ", ".join(map(repr, ENGINES)))
         for name in ("duration", "dt", "noise_std", "t_from"):
-            set_(self, name, float(getattr(self, name)))
-        set_(self, "seed", int(self.seed))
-        set_(self, "perturbation",  # a zero change is the nominal value: dropped
-             tuple((k, float(v)) for k, v in pairs(self.perturbation) if v != 0.0))
-        for name in ("vehicle", "gains", "scenario", "engine_options"):
-            set_(self, name, pairs(getattr(self, name)))
+            set_(self, name, check_finite(p + name, getattr(self, name)))
+        set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
+        for name in _PAIR_FIELDS:
+            set_(self, name, _checked_pairs(p + name, getattr(self, name)))
+        scenario, params, gains, engine_options = self.parts()
+        set_(self, "duration", scenario.duration)
+        set_(self, "dt", scenario.dt)
+        set_(self, "noise_std", scenario.noise_std)
+        if not 0.0 <= self.t_from < scenario.duration:
+            raise ConfigError(p + "t_from", self.t_from,
+                              f"a start of the metrics window in [0, {scenario.duration:g}) s "
+                              "(inside the run)")
+        canonical = _canonical(scenario, params, gains, engine_options)
+        for name, value in canonical.items():
+            set_(self, name, value)
+        return scenario, gains
+
+    def parts(self) -> RunParts:
+        """The run's validated objects (Scenario, AUVParams, ControllerGains, engine
+        options), each field's error named as a RunConfig field."""
+        p = "RunConfig."
+        try:
+            vehicle = AUVParams(**_known(p + "vehicle", dict(self.vehicle),
+                                         AUVParams.field_names()))
+        except ConfigError as exc:
+            raise _renamed(exc, "AUVParams.", p + "vehicle.") from None
+        try:
+            gains = ControllerGains(**_known(p + "gains", dict(self.gains),
+                                             ControllerGains.field_names()))
+        except ConfigError as exc:
+            raise _renamed(exc, "ControllerGains.", p + "gains.") from None
+        top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
+        scenario_fields = [n for n in Scenario.field_names() if n not in top]
+        extra = _known(p + "scenario", dict(self.scenario), scenario_fields)
+        try:
+            scenario = Scenario(duration=self.duration, dt=self.dt, seed=self.seed,
+                                noise_std=self.noise_std,
+                                plant_perturbation=self.perturbation, **extra)
+        except ConfigError as exc:
+            raise _renamed(exc, "Scenario.", p) from None
+        options = dict(self.engine_options)
+        allowed = ENGINES.lookup(self.engine).options
+        for key, value in options.items():
+            if key not in allowed:
+                raise ConfigError(f"{p}engine_options.{key}", value,
+                                  _unknown_option(key, self.engine, (), allowed))
+        return RunParts(scenario, vehicle, gains, options)
 
     def to_dict(self) -> dict:
         """Plain JSON-able dict (pairs become objects); inverse of :meth:`from_dict`."""
@@ -87,6 +187,19 @@ class RunConfig:
 
     @classmethod
     def from_dict(cls, data: dict) -> RunConfig:
+        """The run of a :meth:`to_dict` mapping (as saved in every run's metadata);
+        an unknown key is refused with the closest field's name."""
+        if not isinstance(data, dict):
+            raise ConfigError("RunConfig", shown(data), "a mapping of RunConfig fields")
+        names = [f.name for f in dataclasses.fields(cls)]
+        for key in data:
+            if not isinstance(key, str) or key not in names:
+                close = closest_name(key, names) if isinstance(key, str) else None
+                raise ConfigError(f"RunConfig.{key}", data[key], "a RunConfig field ("
+                                  + ", ".join(names) + ")"
+                                  + (f"; did you mean {close!r}?" if close else ""))
+        if "controller" not in data:
+            raise ConfigError("RunConfig.controller", None, "a controller name")
         return cls(**data)
 
     def key(self) -> str:
@@ -102,35 +215,38 @@ class RunConfig:
         return config_hash({"run": config})
 
     @classmethod
-    def from_options(cls, controller: str, engine: str = "analytic", **kwargs) -> RunConfig:
+    def from_options(cls, controller: str, engine: str = "analytic", *,
+                     drop_inactive: bool = False, **kwargs) -> RunConfig:
         """The configuration :func:`auv_mujoco.simulate` would run for the same
-        arguments (checked the same way, before anything runs)."""
-        return cls.of(controller, engine, *resolve(engine, **kwargs))
+        arguments (checked the same way, before anything runs). ``drop_inactive``:
+        leave out the options that have no effect on this run instead of refusing them
+        (a study applying one set of options to runs of several controllers)."""
+        return cls.of(controller, engine, *resolve(engine, **kwargs),
+                      drop_inactive=drop_inactive)
 
-    def with_options(self, **kwargs) -> RunConfig:
+    def with_options(self, *, drop_inactive: bool = False, **kwargs) -> RunConfig:
         """This run with some keywords of :func:`auv_mujoco.simulate` changed
-        (``controller`` and ``engine`` included)."""
+        (``controller`` and ``engine`` included; ``drop_inactive`` as in
+        :meth:`from_options`)."""
         controller = kwargs.pop("controller", self.controller)
         engine = kwargs.pop("engine", self.engine)
-        changed = RunConfig.from_options(controller, engine,
+        changed = RunConfig.from_options(controller, engine, drop_inactive=drop_inactive,
                                          **{**self.simulate_kwargs(), **kwargs})
         return dataclasses.replace(changed, t_from=self.t_from)
 
     @classmethod
     def of(cls, controller: str, engine: str, scenario, params, gains,
-           engine_options: dict | None = None, t_from: float = 0.0) -> RunConfig:
+           engine_options: dict | None = None, t_from: float = 0.0, *,
+           drop_inactive: bool = False) -> RunConfig:
         """The canonical configuration of a run built from its objects (a
         :class:`~auv_mujoco.scenario.Scenario`, :class:`~auv_mujoco.params.AUVParams`
-        and :class:`~auv_mujoco.controllers.ControllerGains`): only non-default values."""
-        top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
-        return cls(controller=controller, engine=engine, duration=scenario.duration,
-                   dt=scenario.dt, seed=scenario.seed, noise_std=scenario.noise_std,
-                   perturbation=dict(scenario.plant_perturbation),
-                   vehicle=_overrides(params, _default(AUVParams)),
-                   gains=_overrides(gains, _default(ControllerGains)),
-                   scenario={k: v for k, v in _overrides(scenario, _default(Scenario)).items()
-                             if k not in top},
-                   engine_options=dict(engine_options or {}), t_from=t_from)
+        and :class:`~auv_mujoco.controllers.ControllerGains`): only non-default values;
+        ``drop_inactive`` as in :meth:`from_options`."""
+        fields = {"controller": controller, "engine": engine, "duration": scenario.duration,
+                  "dt": scenario.dt, "seed": scenario.seed, "noise_std": scenario.noise_std,
+                  **_canonical(scenario, params, gains, dict(engine_options or {})),
+                  "t_from": t_from}
+        return cls.active(**fields) if drop_inactive else cls(**fields)
 
     @property
     def perturbation_size(self) -> float:
@@ -146,6 +262,108 @@ class RunConfig:
         kwargs.update(dict(self.scenario))
         kwargs.update(dict(self.engine_options))
         return kwargs
+
+
+def given_options(kwargs: dict, engine: str = "analytic") -> dict:
+    """The options that :func:`auv_mujoco.simulate` keywords ``kwargs`` give (their
+    values that differ from the defaults), validated but not checked against a run:
+    ``{"seed": int, "perturbation"|"vehicle"|"gains"|"scenario"|"engine_options":
+    pairs}``."""
+    scenario, params, gains, engine_options = resolve(engine, **kwargs)
+    return {"seed": scenario.seed, **_canonical(scenario, params, gains, engine_options)}
+
+
+def _controllers() -> tuple[str, ...]:
+    from auv_mujoco.controllers import CONTROLLERS
+
+    return tuple(CONTROLLERS)
+
+
+def _checked_pairs(field: str, value) -> tuple[tuple[str, object], ...]:
+    """A mapping or ``((name, value), ...)`` pairs with string names, as sorted frozen
+    pairs; else a ConfigError naming ``field``."""
+    if isinstance(value, dict):
+        items = list(value.items())
+    elif isinstance(value, (list, tuple)) and all(
+            isinstance(p, (list, tuple)) and len(p) == 2 for p in value):
+        items = [tuple(p) for p in value]
+    else:
+        raise ConfigError(field, shown(value), "a mapping {name: value}")
+    for key, _ in items:
+        if not isinstance(key, str):
+            raise ConfigError(field, shown(key), "string names")
+    if len({k for k, _ in items}) != len(items):
+        raise ConfigError(field, shown(value), "each name once")
+    check_nesting(field, value)
+    return pairs(items)
+
+
+def _known(field: str, values: dict, names) -> dict:
+    """``values`` if every key is one of ``names``; else a ConfigError naming the key
+    and the closest name."""
+    for key, value in values.items():
+        if key not in names:
+            close = closest_name(key, names)
+            raise ConfigError(f"{field}.{key}", value, "one of " + ", ".join(names)
+                              + (f"; did you mean {close!r}?" if close else ""))
+    return values
+
+
+def _renamed(exc: ConfigError, prefix: str, new: str) -> ConfigError:
+    field = exc.field
+    if field.startswith(prefix):
+        field = new + field[len(prefix):]
+    return ConfigError(field, exc.value, exc.expected)
+
+
+def _canonical(scenario, params, gains, engine_options: dict) -> dict:
+    """The pair fields of a run's objects: only the values that differ from the
+    defaults (a default value and no value are the same run)."""
+    top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
+    return {
+        "perturbation": pairs({k: v for k, v in scenario.plant_perturbation if v != 0.0}),
+        "vehicle": pairs(_overrides(params, _default(AUVParams))),
+        "gains": pairs(_overrides(gains, _default(ControllerGains))),
+        "scenario": pairs({k: v for k, v in _overrides(scenario, _default(Scenario)).items()
+                           if k not in top}),
+        "engine_options": pairs(engine_options),
+    }
+
+
+def _inactive(cls, fields: dict, scenario, gains):
+    """The options of a run (its RunConfig fields) that have no effect on it."""
+    from auv_mujoco.vehicles import vehicle_of_dof
+    from auv_mujoco.vehicles.options import inactive_options
+
+    controller = fields["controller"]
+    return inactive_options(
+        vehicle=vehicle_of_dof(scenario.dof), engine=fields["engine"],
+        controller=None if controller.startswith(CALLABLE_PREFIX) else controller,
+        gains=gains, gain_overrides=dict(fields["gains"]),
+        param_overrides=dict(fields["vehicle"]), perturbation=dict(fields["perturbation"]),
+        scenario_overrides=dict(fields["scenario"]),
+        engine_options=dict(fields["engine_options"]), seed=fields["seed"],
+        noise_std=fields["noise_std"], current=scenario.current)
+
+
+def _drop(fields: dict, name: str) -> None:
+    """Remove the option ``name`` (as :class:`~.vehicles.options.Inactive` names it)."""
+    if name == "seed":
+        fields["seed"] = 0
+        return
+    for prefix, key in (("params.", "vehicle"), ("plant_perturbation.", "perturbation")):
+        if name.startswith(prefix):
+            fields[key] = tuple(p for p in fields[key] if p[0] != name[len(prefix):])
+            return
+    for key in ("gains", "scenario", "engine_options"):
+        fields[key] = tuple(p for p in fields[key] if p[0] != name)
+
+
+def _check_active(config: RunConfig, scenario, gains) -> None:
+    found = _inactive(type(config), {f.name: getattr(config, f.name)
+                                     for f in dataclasses.fields(config)}, scenario, gains)
+    if found:
+        raise found[0].error()
 
 
 def split_options(options: dict) -> tuple[dict, dict, dict]:
@@ -201,13 +419,30 @@ def resolve(engine: str = "analytic", *, duration: float = 100.0, dt: float = 1e
             gains: ControllerGains | None = None, **options) -> RunParts:
     """Check and group :func:`auv_mujoco.simulate`'s keywords (everything but the
     controller): each option is a ControllerGains field, a Scenario field or an option
-    of ``engine``, else a ConfigError naming it with the closest valid name."""
+    of ``engine``, else a ConfigError naming it with the closest valid name.
+    ``vehicle="planar"|"free"`` names the vehicle (``dof=3|6`` is its alias; both
+    given must agree)."""
+    if "vehicle" in options:
+        options = _vehicle_alias(options)
     _check_arguments(engine, params, gains, options)
     g_opts, s_opts, e_opts = split_options(options)
     scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
     params = AUVParams() if params is None else params
     gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
     return RunParts(scenario, params, gains, e_opts)
+
+
+def _vehicle_alias(options: dict) -> dict:
+    """``vehicle=NAME`` as the ``dof`` it selects."""
+    from auv_mujoco.vehicles import vehicle_named
+
+    options = dict(options)
+    chosen = vehicle_named(options.pop("vehicle"))
+    if "dof" in options and options["dof"] != chosen.dof:
+        raise ConfigError("dof", options["dof"], f"{chosen.dof} for vehicle={chosen.name!r} "
+                          "(dof is the vehicle's alias: give one of them)")
+    options["dof"] = chosen.dof
+    return options
 
 
 @functools.cache

@@ -6,6 +6,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
+
 from auv_mujoco.current import Current, as_current
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.reference import REFERENCES
@@ -106,8 +108,11 @@ class Scenario:
         set_(self, "noise_std", check_positive(p + "noise_std", self.noise_std, allow_zero=True))
         check_choice(p + "reference", self.reference, REFERENCES)
         set_(self, "plant_perturbation", _check_perturbation(self.plant_perturbation))
-        if self.dof not in DOFS:
-            raise ConfigError(p + "dof", self.dof, "3 (planar) or 6 (free)")
+        dof = self.dof
+        if isinstance(dof, (bool, np.bool_)) or not isinstance(dof, (int, np.integer)) \
+                or dof not in DOFS:
+            raise ConfigError(p + "dof", dof, "3 (planar) or 6 (free), an integer")
+        set_(self, "dof", int(dof))
         for name in ("eta0", "nu0"):
             value = getattr(self, name)
             n = 6 if self.dof == 6 and hasattr(value, "__len__") and len(value) != 3 else 3

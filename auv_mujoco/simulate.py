@@ -19,8 +19,10 @@ from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
-from auv_mujoco.runconfig import RunConfig, resolve, split_options
+from auv_mujoco.memory import check_run_memory
+from auv_mujoco.runconfig import CALLABLE_PREFIX, RunConfig, resolve, split_options
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.validation import closest_name
 from auv_mujoco.versions import versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
@@ -53,6 +55,25 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     scenario, params, gains, e_opts = resolve(engine, duration=duration, dt=dt, seed=seed,
                                               noise_std=noise_std, params=params, gains=gains,
                                               **options)
+    if isinstance(controller, str):
+        if controller not in CONTROLLERS:
+            close = closest_name(controller, CONTROLLERS)
+            raise ConfigError("controller", controller, "a callable (t, eta, nu) -> tau or "
+                              "one of " + ", ".join(map(repr, sorted(CONTROLLERS)))
+                              + (f"; did you mean {close!r}?" if close else ""))
+        name = controller
+        run_name = controller
+    elif callable(controller):
+        name = getattr(controller, "__name__", type(controller).__name__)
+        run_name = CALLABLE_PREFIX + str(name)
+    else:
+        raise ConfigError("controller", controller,
+                          "a callable (t, eta, nu) -> tau or one of "
+                          + ", ".join(map(repr, sorted(CONTROLLERS))))
+    # The run's canonical description, checked before anything is built: names, types
+    # and the option table (an option without effect on this run is refused).
+    run = RunConfig.of(run_name, engine, scenario, params, gains, e_opts)
+    check_run_memory(scenario)
     plant = params.perturbed(dict(scenario.plant_perturbation))
     reference = make_reference(scenario.reference)
     n_steps = scenario.n_steps
@@ -61,13 +82,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
                                capacity=n_steps + 2)
         if scenario.dof == 6:
             ctrl = SixDof(ctrl)
-        name = controller
-    elif callable(controller):
-        ctrl, name = controller, getattr(controller, "__name__", type(controller).__name__)
     else:
-        raise ConfigError("controller", controller,
-                          "a callable (t, eta, nu) -> tau or one of "
-                          + ", ".join(map(repr, sorted(CONTROLLERS))))
+        ctrl = controller
     plant_engine = make_engine(engine, plant, scenario.dt, dof=scenario.dof,
                                thrust_offset=scenario.thrust_offset,
                                current=scenario.current is not None, **e_opts)
@@ -87,7 +103,6 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         "plant_params": plant.as_dict(), "gains": dataclasses.asdict(gains),
         "engine_options": {k: repr(v) for k, v in sorted(e_opts.items())},
     }
-    run = RunConfig.of(name, engine, scenario, params, gains, e_opts)
     metadata["run"] = _json_run(run)
     metadata["config_hash"] = run.run_key()
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
@@ -159,11 +174,23 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
     for n in range(n_steps + 1):
         eta_n, nu_n = plant_engine.state()
         check_state(scenario, n, t[n], eta_n, nu_n)
-        tau_n = check_tau(n, t[n], ctrl(t[n], eta_n, nu_n), dof)
-        eta[n], nu[n], tau[n] = eta_n, nu_n, tau_n
+        # The loop owns the state: it records the plant's state first and hands the
+        # controller read-only views of the record (no controller edits either).
+        eta[n], nu[n] = eta_n, nu_n
+        eta_view, nu_view = eta[n].view(), nu[n].view()
+        eta_view.flags.writeable = nu_view.flags.writeable = False
+        try:
+            out = ctrl(t[n], eta_view, nu_view)
+        except ValueError as exc:
+            if "read-only" not in str(exc):
+                raise
+            raise ConfigError("controller", ctrl, "a controller that leaves eta and nu "
+                              "unchanged (they are read-only views of the recorded "
+                              "state; copy them to change them)") from None
+        tau[n] = check_tau(n, t[n], out, dof)
         if n < n_steps:
             if current is None:
-                plant_engine.step(tau_n, E[n])
+                plant_engine.step(tau[n], E[n])
             else:
-                plant_engine.step(tau_n, E[n], current[n])
+                plant_engine.step(tau[n], E[n], current[n])
     return t, eta, nu, tau

@@ -21,12 +21,14 @@ import json
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import write_json
 from auv_mujoco.metrics import steady_metrics
 from auv_mujoco.result import Result
 from auv_mujoco.runconfig import RunConfig
 
-__all__ = ["ROLES", "STEADY_FILE", "RunSpec", "Study", "engine_label", "save_run"]
+__all__ = ["PER_CASE_FIELDS", "ROLES", "STEADY_FILE", "RunSpec", "Study", "check_study_options",
+           "engine_label", "save_run"]
 
 STEADY_FILE = "steady_metrics.json"
 ROLES = ("paper", "noise-free", "noise", "boundary-layer", "6dof", "6dof-offset",
@@ -71,12 +73,17 @@ class RunSpec:
                   "boundary-layer": "-sat"}.get(self.role, f"-{self.role}")
         return base + suffix
 
-    def config(self, base: RunConfig) -> RunConfig:
+    def config(self, base: RunConfig | dict) -> RunConfig:
         """This run: the study's ``base`` configuration (scenario, vehicle, gains from
         the command line or a TOML file) with this run's controller, engine, sigma and
-        options; checked as :func:`auv_mujoco.simulate` checks its arguments."""
-        return base.with_options(controller=self.controller, engine=self.engine,
-                                 noise_std=self.noise_std, **dict(self.options))
+        options; checked as :func:`auv_mujoco.simulate` checks its arguments. The
+        study's options that do not act on this run (the hybrid's gains on the FSMC
+        run, a seed on the noise-free run) are left out of it: the job checks that each
+        acts on some run (:func:`auv_mujoco.study.check_study_options`)."""
+        kwargs = base.simulate_kwargs() if isinstance(base, RunConfig) else dict(base)
+        kwargs.update(noise_std=self.noise_std, **dict(self.options))
+        return RunConfig.from_options(self.controller, self.engine, drop_inactive=True,
+                                      **kwargs)
 
     def as_dict(self) -> dict:
         d = dataclasses.asdict(self)
@@ -148,6 +155,47 @@ class Study:
                    settings=dict(settings or {}),
                    metrics=[_read_json(d / s.label / "metrics.json") for s in specs],
                    steady=[_read_json(d / s.label / STEADY_FILE) for s in specs])
+
+
+# The fields a study sets per case: a value given for the whole study would turn each
+# baseline into that case (the planar runs into 6-DOF ones, still water into a current,
+# the paper's sign(s) into the boundary-layer run) and each verdict into a comparison of
+# a run with itself.
+PER_CASE_FIELDS = {
+    "dof": "the 6-DOF study runs its cases on dof=6 and their baselines on dof=3",
+    "thrust_offset": "the 6-DOF study sets the thrust line per case",
+    "current": "the 6-DOF study runs one case in a current against a baseline in the same "
+               "current, and the others in still water",
+    "switching": "the paper's runs use sign(s) and the boundary-layer run sat(s/phi)",
+}
+
+
+def check_study_options(base: RunConfig | dict, configs: Iterable[RunConfig],
+                        source: str = "options") -> None:
+    """Refuse what a study's ``base`` options (a RunConfig, or the simulate() keywords
+    of the command line and a TOML file) set that the study sets per case
+    (:data:`PER_CASE_FIELDS`), and any option that acts on none of the study's runs
+    (``configs``): one ConfigError naming the field (as ``source: name``), before any
+    run starts."""
+    from auv_mujoco.runconfig import given_options
+
+    given = given_options(base.simulate_kwargs() if isinstance(base, RunConfig) else base)
+    for name, value in (*given["scenario"], *given["gains"]):
+        if name in PER_CASE_FIELDS:
+            raise ConfigError(f"{source}: {name}", value,
+                              f"no value for the whole study: {PER_CASE_FIELDS[name]} "
+                              "(to run one configuration, use simulate() or a sweep)")
+    configs = list(configs)
+    for field in ("gains", "vehicle", "perturbation", "scenario", "engine_options"):
+        used = {name for c in configs for name, _ in getattr(c, field)}
+        for name, value in given[field]:
+            if name not in used:
+                raise ConfigError(f"{source}: {name}", value,
+                                  "an option that acts on at least one run of the study "
+                                  "(it has no effect on any of them)")
+    if given["seed"] != 0 and all(c.seed == 0 for c in configs):
+        raise ConfigError(f"{source}: seed", given["seed"], "a seed of a study with a "
+                          "random run (every run here has noise_std=0 and no random current)")
 
 
 def save_run(directory, spec: RunSpec, result: Result, format: str = "parquet") -> Path:

@@ -29,6 +29,7 @@ __all__ = [
     "check_range",
     "check_vector",
     "nesting_depth",
+    "shown",
 ]
 
 MAX_NESTING = 16  # configuration values nest far less (a table of lists of vectors)
@@ -46,6 +47,9 @@ def _shown(value: object) -> object:
     if isinstance(value, np.ndarray):
         return f"array(shape={value.shape}, dtype={value.dtype})"
     return value
+
+
+shown = _shown  # public: other modules' errors echo values the same way
 
 
 def _as_float(field: str, value: object) -> float:

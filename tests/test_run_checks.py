@@ -14,6 +14,7 @@ from auv_mujoco.render.settings import MAX_FRAMES, RenderSettings, check_video, 
 from auv_mujoco.run import execute as execute_module
 from auv_mujoco.run import main
 from auv_mujoco.run import plan as plan_module
+from auv_mujoco import memory as memory_module
 from auv_mujoco.run.plan import estimated_peak_bytes, plan_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -121,17 +122,17 @@ def test_memory_estimate_counts_the_fractional_histories():
 
 
 def test_available_memory_falls_back_without_meminfo(monkeypatch):
-    assert plan_module.available_memory() > 0  # MemAvailable here
-    monkeypatch.setattr(plan_module, "_meminfo", lambda: {"MemFree": 1, "Cached": 2})
-    monkeypatch.setattr(plan_module, "_cgroup_room", lambda: None)
-    assert plan_module.available_memory() == 3
+    assert memory_module.available_memory() > 0  # MemAvailable here
+    monkeypatch.setattr(memory_module, "_meminfo", lambda: {"MemFree": 1, "Cached": 2})
+    monkeypatch.setattr(memory_module, "_cgroup_room", lambda: None)
+    assert memory_module.available_memory() == 3
 
     def missing():
         raise FileNotFoundError("/proc/meminfo")
 
-    monkeypatch.setattr(plan_module, "_meminfo", missing)
+    monkeypatch.setattr(memory_module, "_meminfo", missing)
     expected = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    assert abs(plan_module.available_memory() - expected) < 512 * MIB
+    assert abs(memory_module.available_memory() - expected) < 512 * MIB
 
 
 # --- whole number of steps --------------------------------------------------------------

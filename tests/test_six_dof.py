@@ -266,7 +266,7 @@ def test_the_disturbance_keeps_its_numbers_with_a_current():
 
 # --- configuration and validation ---------------------------------------------------------
 @pytest.mark.parametrize("options, message", [
-    ({"dof": 4}, "Scenario.dof=4 is invalid: expected 3 (planar) or 6 (free)"),
+    ({"dof": 4}, "Scenario.dof=4 is invalid: expected 3 (planar) or 6 (free), an integer"),
     ({"thrust_offset": (0, 0, 0.1)}, "Scenario.thrust_offset=(0.0, 0.0, 0.1) is invalid: "
      "expected (0, 0, 0) for dof=3 (a thrust line off the centre of gravity needs the "
      "6-DOF vehicle: dof=6)"),

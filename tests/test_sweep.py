@@ -84,7 +84,10 @@ def test_key_is_a_function_of_the_full_configuration():
 def test_grid_expands_to_the_product_without_duplicates():
     spec = _spec(seeds=(0, 1, 1), gains={"K_s": (250, 1000), "switching": ("sign", "sat")})
     runs = spec.runs()
-    assert len(runs) == 2 * 4 * 2 * 2 * 2  # controllers x gains x perturb x noise x seeds
+    # hybrid: gains x perturb x noise x seeds; pd reads neither K_s nor switching, so its
+    # four gain points are one run (they would be identical runs tabulated apart)
+    assert len(runs) == 4 * 2 * 2 * 2 + 1 * 2 * 2 * 2
+    assert all(r.gains == () for r in runs if r.controller == "pd")
     assert len({r.key() for r in runs}) == len(runs)
     assert runs == spec.runs()  # fixed order
     assert {r.noise_std for r in runs} == {1.0, 50.0}

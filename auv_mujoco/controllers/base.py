@@ -30,6 +30,10 @@ class Controller:
 
     name = "controller"
     kind = "pd"  # the law family (laws.options.KINDS)
+    # The ControllerGains fields the law reads (the option table refuses the others) and
+    # whether it reads the nominal Table 1 model (auv_mujoco.vehicles.options).
+    gains_used: tuple[str, ...] = ("saturation", "yaw", "yaw_kp", "yaw_kd")
+    uses_model = False
 
     def __init__(self, params: AUVParams, gains: ControllerGains, reference: Reference,
                  dt: float, *, capacity: int = 1024):

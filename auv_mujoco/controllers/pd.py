@@ -15,6 +15,8 @@ class PDController(Controller):
     """``tau_xy = R2(psi)^T u_h(e, e_dot)``: shows what the fractional sliding part adds
     (:func:`auv_mujoco.laws.control.pd_tau`)."""
 
+    gains_used = (*Controller.gains_used, "K1", "K2", "K3")
+
     def control(self, t, eta, nu):
         tau = np.zeros(3)
         tau[:2] = pd_tau(self.state(eta, nu), self.law, self.reference_at(t))

@@ -40,6 +40,9 @@ class FSMCController(Controller):
     """FSMC, ``u = u_eq + K_s sw(s)`` (Eqs. 13, 16, 21), read as in docs/readings.md."""
 
     kind = "sliding"
+    gains_used = (*Controller.gains_used, "alpha", "mu", "K_s", "surface", "equivalent",
+                  "switching", "boundary_layer", "memory_window")
+    uses_model = True  # the equivalent control (Eq. 13) holds the nominal model
     # D^mu operator: exact full memory at near-constant cost per step (the compiled loop
     # uses the same one); fractional.GLStream is the direct O(n)-per-step sum.
     gl_operator = FastGL
@@ -87,6 +90,8 @@ class FSMCController(Controller):
 class HybridController(FSMCController):
     """Hybrid law ``u = u_FSMC + u_h`` (Eq. 22 with the sign read as in docs/readings.md;
     "paper" gives the printed ``u_FSMC - u_h``)."""
+
+    gains_used = (*FSMCController.gains_used, "K1", "K2", "K3", "hybrid_sign")
 
     @property
     def hybrid(self) -> float:

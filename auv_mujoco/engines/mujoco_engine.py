@@ -64,6 +64,9 @@ class MujocoEngine(Engine):
     """The planar AUV in MuJoCo; ``model`` and ``data`` are public for renderers."""
 
     options = tuple(_DEFAULTS)
+    option_defaults = _DEFAULTS
+    # An option that acts only in one mode of another (auv_mujoco.vehicles.options).
+    option_modes = {"fluid_hull": ("hydrodynamics", ("fluid",))}
 
     dof = 3
     default_model = DEFAULT_MODEL

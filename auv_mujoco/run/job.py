@@ -40,7 +40,7 @@ from auv_mujoco.run.summary import summary_lines
 from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS, case_of_role, in_six_dof_study
-from auv_mujoco.study import RunSpec, Study
+from auv_mujoco.study import RunSpec, Study, check_study_options
 
 __all__ = ["Job", "config_error_line", "prepare", "run_job"]
 
@@ -112,8 +112,9 @@ def prepare(args: argparse.Namespace) -> Job:
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
                        noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat,
                        dof=args.dof, six_dof=_six_dof_controllers(args))
-    base = RunConfig.from_options("hybrid", "analytic", **sim_kwargs)
-    configs = [spec.config(base) for spec in specs]  # every run checked before the first
+    configs = [spec.config(sim_kwargs) for spec in specs]  # each run checked before the first
+    check_study_options(sim_kwargs, configs, str(args.config) if args.config is not None
+                        else "options")
     workers = args.workers or os.cpu_count() or 1
     scenario = Scenario(**{k: v for k, v in sim_kwargs.items()
                            if k in Scenario.field_names()})

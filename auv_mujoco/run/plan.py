@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.memory import available_memory, format_bytes
 from auv_mujoco.studies.six_dof import CASES as SIX_DOF_CASES
 from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS
 from auv_mujoco.study import RunSpec
@@ -136,60 +136,6 @@ def _is_6dof(spec: RunSpec) -> bool:
     return dict(spec.options).get("dof") == 6
 
 
-def _meminfo() -> dict[str, int]:
-    values = {}
-    with open("/proc/meminfo", encoding="ascii") as f:
-        for line in f:
-            name, _, rest = line.partition(":")
-            words = rest.split()
-            if words and words[0].isdigit():
-                values[name] = int(words[0]) * (1024 if words[1:] == ["kB"] else 1)
-    return values
-
-
-def _cgroup_room() -> int | None:
-    """What this process's memory cgroup (v2 or v1) still allows, if it is limited."""
-    for limit, usage in (("memory.max", "memory.current"),
-                         ("memory/memory.limit_in_bytes", "memory/memory.usage_in_bytes")):
-        try:
-            with open(f"/sys/fs/cgroup/{limit}") as f_limit, \
-                    open(f"/sys/fs/cgroup/{usage}") as f_usage:
-                cap, used = f_limit.read().strip(), f_usage.read().strip()
-        except OSError:
-            continue
-        if cap.isdigit() and used.isdigit() and int(cap) < 2**60:
-            return max(0, int(cap) - int(used))
-    return None
-
-
-def available_memory() -> int | None:
-    """Memory [bytes] a job may still use: MemAvailable of /proc/meminfo (else MemFree +
-    Buffers + Cached, else the free pages sysconf reports), capped by the memory
-    cgroup's room; None where none of these can be read."""
-    room = None
-    try:
-        info = _meminfo()
-    except (OSError, ValueError):
-        info = {}
-    if "MemAvailable" in info:
-        room = info["MemAvailable"]
-    elif "MemFree" in info:
-        room = info["MemFree"] + info.get("Buffers", 0) + info.get("Cached", 0)
-    else:
-        try:
-            room = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-        except (AttributeError, OSError, ValueError):
-            room = None
-    cgroup = _cgroup_room()
-    if cgroup is not None:
-        room = cgroup if room is None else min(room, cgroup)
-    return room
-
-
-def _gib(n: float) -> str:
-    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.0f} MiB"
-
-
 def check_memory(specs: Sequence[RunSpec], sim_kwargs: dict, n_steps: int, workers: int,
                  available: int | None = None) -> int:
     """The job's estimated peak memory [bytes]; a ConfigError naming ``--duration`` (and
@@ -203,7 +149,7 @@ def check_memory(specs: Sequence[RunSpec], sim_kwargs: dict, n_steps: int, worke
             "--duration", sim_kwargs["duration"],
             f"a job that fits in memory: {len(specs)} runs of {n_steps} steps each "
             f"(--duration {sim_kwargs['duration']:g} s / --dt {sim_kwargs['dt']:g} s) on "
-            f"{processes} process{'es' if processes > 1 else ''} need about {_gib(need)}, and "
-            f"{_gib(room)} is available; shorten --duration, raise --dt, lower --workers "
+            f"{processes} process{'es' if processes > 1 else ''} need about {format_bytes(need)}, and "
+            f"{format_bytes(room)} is available; shorten --duration, raise --dt, lower --workers "
             "or run fewer runs")
     return need

@@ -29,7 +29,7 @@ from auv_mujoco.controllers import CONTROLLERS, ControllerGains
 from auv_mujoco.engines import ENGINES, make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
-from auv_mujoco.runconfig import RunConfig, freeze, pairs
+from auv_mujoco.runconfig import RunConfig, _inactive, freeze, pairs
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.sweep.draws import RandomDraws
 from auv_mujoco.validation import (
@@ -100,6 +100,14 @@ def table(field: str, value) -> tuple[tuple[str, object], ...]:
     if len(set(names)) != len(names):
         raise ConfigError(field, value, "each name once")
     return pairs(items)
+
+
+def _is_default(field: str, name: str, value) -> bool:
+    """Whether ``value`` is the default of option ``name`` (the same run as none)."""
+    default = {"gains": ControllerGains, "vehicle": AUVParams, "scenario": Scenario}.get(field)
+    if default is None or name not in default.__dataclass_fields__:
+        return False
+    return freeze(getattr(default(), name)) == freeze(value)
 
 
 def _broadcast_gain(name: str, value):
@@ -286,12 +294,46 @@ class SweepSpec:
             for controller in self.controllers:
                 for gains in self._gain_combos():
                     for seed, sigma, pert in samples:
-                        cfg = RunConfig(
-                            controller, engine, self.duration, self.dt, seed, sigma, pert,
-                            self.vehicle, gains, self.scenario, opts.get(engine, ()),
-                            self.t_from)
+                        cfg = RunConfig.active(
+                            controller=controller, engine=engine, duration=self.duration,
+                            dt=self.dt, seed=seed, noise_std=sigma, perturbation=pert,
+                            vehicle=self.vehicle, gains=gains, scenario=self.scenario,
+                            engine_options=opts.get(engine, ()), t_from=self.t_from)
                         out.setdefault(cfg, None)
-        return list(out)
+        runs = list(out)
+        self._check_axes_act(runs)
+        return runs
+
+    def _check_axes_act(self, runs: list[RunConfig]) -> None:
+        """Each option of the sweep acts on some run (a run it has no effect on leaves
+        it out, :meth:`RunConfig.active`); one that acts on none is refused, naming it
+        and why: the sweep would tabulate identical runs as if it mattered. (A value
+        equal to the default is no option: it is the same run.)"""
+        axes = [("sweep.gains", "gains", n, v) for n, values in self.gains for v in values]
+        axes += [("controller", "gains", n, v) for n, v in self.base_gains]
+        axes += [("sweep.perturb", "perturbation", n, v) for n, values in self.perturb
+                 for v in values if v != 0.0]
+        axes += [("vehicle", "vehicle", n, v) for n, v in self.vehicle]
+        axes += [("scenario", "scenario", n, v) for n, v in self.scenario]
+        axes += [(f"engine_options.{e}", "engine_options", n, v)
+                 for e, opts in self.engine_options for n, v in opts]
+        used = {(field, n) for r in runs for field in
+                ("gains", "perturbation", "vehicle", "scenario", "engine_options")
+                for n, _ in getattr(r, field)}
+        for prefix, field, name, value in axes:
+            if (field, name) in used or _is_default(field, name, value):
+                continue
+            probe = dataclasses.replace(runs[0], **{field: ()})  # runs[0] without it
+            fields = {f.name: getattr(probe, f.name) for f in dataclasses.fields(probe)}
+            fields[field] = ((name, value),)
+            scenario, _, gains, _ = probe.parts()
+            why = next((f.why for f in _inactive(RunConfig, fields, scenario, gains)),
+                       "it has no effect on any run")
+            raise ConfigError(f"{prefix}.{name}", value,
+                              f"an option that acts on at least one run of the sweep ({why})")
+        if self.random is None and len(self.seeds) > 1 and all(r.seed == 0 for r in runs):
+            raise ConfigError("sweep.seeds", self.seeds, "a single seed: every run has "
+                              "noise_std=0 and no random current, so the seed draws nothing")
 
     def to_dict(self) -> dict:
         """JSON-able form (written beside the results as ``sweep.json``)."""

@@ -76,7 +76,8 @@ def baselines(spec: TuneSpec) -> dict[str, dict]:
                   if PARAMETERS[n].paper is not None}
         values.update(options, **extra)
         try:
-            out[label] = evaluate(spec, values, controller=controller)[0]
+            # the tuned family's fixed options, where they act on this baseline's law
+            out[label] = evaluate(spec, values, controller=controller, drop_inactive=True)[0]
         except Exception as exc:  # a baseline that fails is reported, not fatal
             out[label] = {"failure": failure_reason(exc)}
     return out

@@ -26,9 +26,12 @@ class TrialFailed(Exception):
 
 
 def evaluate(spec: TuneSpec, values: dict, *, engine: str | None = None,
-             controller: str | None = None) -> tuple[dict, float]:
+             controller: str | None = None,
+             drop_inactive: bool = False) -> tuple[dict, float]:
     """The aggregated objectives of ``values`` (gains) over the spec's scenarios, and
-    the seconds spent inside simulate(); raises what simulate() raises."""
+    the seconds spent inside simulate(); raises what simulate() raises.
+    ``drop_inactive``: leave out the values that do not act on ``controller`` (a
+    baseline of another controller than the tuned one) instead of refusing them."""
     from auv_mujoco.runconfig import RunConfig
     from auv_mujoco.simulate import simulate
 
@@ -36,7 +39,8 @@ def evaluate(spec: TuneSpec, values: dict, *, engine: str | None = None,
     family = controller or spec.family
     per, sim_s = [], 0.0
     for kwargs in spec.scenarios():
-        config = RunConfig.from_options(family, engine or spec.engine, gains=gains, **kwargs)
+        config = RunConfig.from_options(family, engine or spec.engine, gains=gains,
+                                        drop_inactive=drop_inactive, **kwargs)
         start = time.perf_counter()
         result = simulate(config)
         sim_s += time.perf_counter() - start

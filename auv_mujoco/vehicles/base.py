@@ -1,0 +1,75 @@
+"""A vehicle as a value: which degrees of freedom it moves, its state's names, its MJCF
+model and the parameters and options that act on it.
+
+A :class:`Vehicle` is data, not a class hierarchy: the paper's planar vehicle and the
+vehicle free in six degrees of freedom are two values of it (:mod:`.planar`,
+:mod:`.free`). Every slot index below is into Fossen's 6-vectors
+``eta = (x, y, z, phi, theta, psi)``, ``nu = (u, v, w, p, q, r)`` and
+``tau = (X, Y, Z, K, M, N)``; a vehicle that moves fewer degrees of freedom lists the
+slots it fills, in the order of its own (shorter) state.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+__all__ = ["ETA_NAMES", "NU_NAMES", "TAU_NAMES", "Vehicle"]
+
+ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
+NU_NAMES = ("u", "v", "w", "p", "q", "r")
+TAU_NAMES = ("X", "Y", "Z", "K", "M", "N")
+
+
+@dataclasses.dataclass(frozen=True)
+class Vehicle:
+    """One vehicle design.
+
+    ``name``: what users call it (``simulate(..., vehicle=name)``); ``dof``: the number
+    of degrees of freedom it moves, the ``Scenario.dof`` value that selects it;
+    ``slots``: those degrees of freedom as indices into the 6-vectors (the planar
+    vehicle: 0, 1, 5); ``planar_slots``: where (x, y, psi) sit in its own state;
+    ``scene`` and ``body``: its MJCF scene and vehicle files under ``models/``;
+    ``actuators``: the names of its MuJoCo motors, one per slot;
+    ``params``: the :class:`~auv_mujoco.params.AUVParams` fields its plant reads;
+    ``fluid_params``: those its plant still reads under MuJoCo's own fluid model
+    (``hydrodynamics="fluid"``: the rigid body and, free, the restoring terms);
+    ``scenario``, ``gains``: the :class:`~auv_mujoco.scenario.Scenario` and
+    :class:`~auv_mujoco.controllers.ControllerGains` fields that exist for this vehicle
+    only (the option table refuses them on another); ``description``: one line.
+    """
+
+    name: str
+    dof: int
+    slots: tuple[int, ...]
+    scene: str
+    body: str
+    actuators: tuple[str, ...]
+    params: tuple[str, ...]
+    fluid_params: tuple[str, ...]
+    scenario: tuple[str, ...] = ()
+    gains: tuple[str, ...] = ()
+    description: str = ""
+
+    def __post_init__(self):
+        if len(self.slots) != self.dof or len(self.actuators) != self.dof:
+            raise ValueError(f"vehicle {self.name!r}: slots and actuators need {self.dof} "
+                             "entries each")
+        if not set(self.fluid_params) <= set(self.params):
+            raise ValueError(f"vehicle {self.name!r}: fluid_params must be among params")
+
+    @property
+    def planar_slots(self) -> tuple[int, int, int]:
+        """The positions of (x, y, psi) in this vehicle's own state vectors."""
+        return tuple(self.slots.index(s) for s in (0, 1, 5))
+
+    @property
+    def eta_names(self) -> tuple[str, ...]:
+        return tuple(ETA_NAMES[s] for s in self.slots)
+
+    @property
+    def nu_names(self) -> tuple[str, ...]:
+        return tuple(NU_NAMES[s] for s in self.slots)
+
+    @property
+    def tau_names(self) -> tuple[str, ...]:
+        return tuple(TAU_NAMES[s] for s in self.slots)
