@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import reprlib
 
-__all__ = ["AUVError", "ClusterError", "ConfigError", "DivergenceError", "RenderError",
+__all__ = ["AUVError", "ClosedError", "ClusterError", "ConfigError", "DivergenceError", "RenderError",
            "short_repr"]
 
 _REPR = reprlib.Repr()
@@ -100,3 +100,19 @@ class RenderError(AUVError, RuntimeError):
 class ClusterError(AUVError, RuntimeError):
     """The workers a sweep runs on are gone or unreachable (a lost Dask cluster, a
     process pool whose workers died)."""
+
+
+class ClosedError(AUVError, RuntimeError):
+    """An environment was used after ``close()`` freed its simulation.
+
+    Attributes:
+        operation: what was asked of it (``"step"``, ``"reset"``, ``"copy"``...).
+    """
+
+    def __init__(self, operation: str):
+        self.operation = operation
+        super().__init__(f"{operation} of a closed environment: close() freed its "
+                         f"simulation; make a new environment")
+
+    def __reduce__(self):
+        return (_rebuilt, (type(self), (self.operation,), self.args))

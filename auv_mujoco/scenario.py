@@ -28,16 +28,18 @@ MAX_STEPS = 50_000_000
 STEP_TOLERANCE = 1e-9
 
 
-def _check_whole_steps(duration: float, dt: float) -> None:
+def _check_whole_steps(duration: float, dt: float, *, field: str = "Scenario.duration",
+                       step: str = "dt") -> None:
     """``duration`` must be a whole number of steps of ``dt`` (else the run would end
-    early or late, and its metadata would not say so)."""
+    early or late, and its metadata would not say so); errors name ``field`` and the
+    step as ``step``."""
     steps = duration / dt
     nearest = math.floor(steps + 0.5)
     if abs(steps - nearest) <= STEP_TOLERANCE * max(1.0, steps):
         return
     below, above = math.floor(steps), math.floor(steps) + 1
-    raise ConfigError("Scenario.duration", duration,
-                      f"a whole number of steps of dt={dt:g} s: the nearest are "
+    raise ConfigError(field, duration,
+                      f"a whole number of steps of {step}={dt:g} s: the nearest are "
                       f"{below * dt:.10g} s ({below} steps) and {above * dt:.10g} s "
                       f"({above} steps)")
 

@@ -163,7 +163,7 @@ def test_default_time_limits_and_control_step():
     assert suite.load("track_lissajous").control_timestep() == pytest.approx(0.01)
     limits = {task: suite.load(task)._step_limit for task in TASKS}
     assert limits["track_lissajous"] == pytest.approx(100.0 / 0.01)
-    assert limits["track_circle"] == pytest.approx(2 * math.pi / 0.05 / 0.01)
+    assert limits["track_circle"] == math.ceil(2 * math.pi / 0.05 / 0.01)  # whole steps
     assert limits["station_keep"] == pytest.approx(20.0 / 0.01)
 
 

@@ -4,9 +4,12 @@ Tasks (``ALL_TASKS``): ``track_lissajous`` (the paper's path), ``track_noise`` (
 the Eq. 33 disturbance), ``track_circle``, ``station_keep``, and ``depth_track`` (the
 vehicle free in six degrees of freedom on the paper's path, holding depth and level
 attitude). ``task_kwargs`` go to the task factory (``random``, ``time_limit`` [s],
-``noise_std`` for ``track_noise``, ``depth_offset``, ``tilt_offset`` for ``depth_track``);
-``environment_kwargs`` to ``control.Environment`` (``control_timestep`` [s], default
-0.01, a whole number of 1 ms physics steps; ``flat_observation``...). ``policy`` runs
+a whole number of control steps, ``thrust_limits``, ``noise_std`` for ``track_noise``,
+``depth_offset``, ``tilt_offset`` for ``depth_track``: :data:`TASK_OPTIONS`, every one
+acting; any other is refused); ``environment_kwargs`` to ``control.Environment``
+(``control_timestep`` [s], default 0.01, a whole number of 1 ms physics steps;
+``flat_observation``...). An environment after ``close()``, copied or pickled: see
+:mod:`auv_mujoco.suite.common`. ``policy`` runs
 the study's controllers as dm_env policies. See ``README.md`` beside this file for
 adding the domain to ``dm_control.suite``.
 
@@ -17,8 +20,6 @@ imported (:mod:`auv_mujoco.glenv`), so rendering works and GLFW does not warn.
 
 from __future__ import annotations
 
-import inspect
-
 from auv_mujoco import glenv
 
 glenv.configure()  # before dm_control's first import: it reads MUJOCO_GL then
@@ -27,6 +28,7 @@ from auv_mujoco.errors import ConfigError  # noqa: E402
 from auv_mujoco.suite import auv  # noqa: E402
 from auv_mujoco.suite.actions import THRUST_LIMITS, THRUST_LIMITS6  # noqa: E402
 from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD  # noqa: E402
+from auv_mujoco.suite.options import TASK_OPTIONS  # noqa: E402
 from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
 
 __all__ = [
@@ -35,6 +37,7 @@ __all__ = [
     "DOMAIN",
     "REWARD",
     "TASKS_BY_TAG",
+    "TASK_OPTIONS",
     "THRUST_LIMITS",
     "THRUST_LIMITS6",
     "ControllerPolicy",
@@ -49,17 +52,14 @@ TASKS_BY_TAG = {tag: tuple(auv.SUITE.tagged(tag)) for tag in ("benchmarking", "t
 
 def load(task_name: str, task_kwargs: dict | None = None,
          environment_kwargs: dict | None = None):
-    """Build the AUV task ``task_name`` (one of :data:`ALL_TASKS`).
+    """Build the AUV task ``task_name`` (one of :data:`ALL_TASKS`), an
+    :class:`~auv_mujoco.suite.common.AUVEnvironment`.
 
-    Raises ConfigError naming an unknown task or task keyword, or a bad value.
+    ``task_kwargs``: the task's keywords (:data:`TASK_OPTIONS`); ``environment_kwargs``:
+    ``control_timestep`` [s] or ``n_sub_steps``, ``flat_observation``, ``legacy_step``.
+    Raises ConfigError naming an unknown task or keyword (and the closest valid one), or
+    a bad value, before anything is built.
     """
-    if task_name not in auv.SUITE:
+    if not isinstance(task_name, str) or task_name not in auv.SUITE:
         raise ConfigError("task_name", task_name, "one of " + ", ".join(ALL_TASKS))
-    factory = auv.SUITE[task_name]
-    kwargs = dict(task_kwargs or {})
-    allowed = [p for p in inspect.signature(factory).parameters if p != "environment_kwargs"]
-    for key in kwargs:
-        if key not in allowed:
-            raise ConfigError(f"task_kwargs.{key}", kwargs[key],
-                              f"a keyword of task {task_name!r}: " + ", ".join(allowed))
-    return factory(environment_kwargs=environment_kwargs, **kwargs)
+    return auv.build(task_name, task_kwargs, environment_kwargs)

@@ -89,19 +89,26 @@ def check_action(action, names=ThrustLimits().names) -> np.ndarray:
     """``action`` as a float array of the action spec's shape (one per actuator of
     ``names``), all finite.
 
-    A wrong shape or a non-numeric action is a ConfigError naming ``action`` (numpy
-    would broadcast or fail deep inside), and so is NaN or +-inf (MuJoCo would reject
-    NaN mid-step and clip inf to the bound). A finite value outside [-1, 1] is clipped
-    to the bounds, as a MuJoCo actuator clamps its control to ``ctrlrange``.
+    A wrong shape or an action that is not real numbers (strings, booleans, complex,
+    None, Python integers too large for numpy) is a ConfigError naming ``action`` (numpy
+    would broadcast, cast or fail deep inside), and so is NaN or +-inf, or a value too
+    large for a float64 (MuJoCo would reject NaN mid-step and clip inf to the bound). A
+    finite value outside [-1, 1] is clipped to the bounds, as a MuJoCo actuator clamps
+    its control to ``ctrlrange``.
     """
     n = len(names)
     expected = f"an array of shape ({n},): ({', '.join(names)}) in [-1, 1]"
     try:
-        a = np.asarray(action, dtype=np.float64)
-    except (TypeError, ValueError):
+        a = np.asarray(action)
+    except (TypeError, ValueError, OverflowError):  # ragged, or a failing __array__
         raise ConfigError("action", action, expected) from None
+    if a.dtype.kind not in "iuf":
+        shown = action if isinstance(action, (str, bytes)) else f"array of dtype {a.dtype}"
+        raise ConfigError("action", shown, expected)
     if a.shape != (n,):
         raise ConfigError("action", f"array of shape {a.shape}", expected)
+    with np.errstate(over="ignore"):  # a float128 beyond float64: inf, refused below
+        a = a.astype(np.float64)
     if not np.all(np.isfinite(a)):
         raise ConfigError("action", a.tolist(), "finite values (out-of-range finite values "
                           "are clipped to [-1, 1])")

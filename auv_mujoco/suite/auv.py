@@ -23,9 +23,9 @@ import numpy as np
 from dm_control.utils import containers
 
 from auv_mujoco.dynamics import R_matrix, wrap_angle
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.mujoco import DEFAULT_MODEL, load_model, resolve_ids
 from auv_mujoco.mujoco.hydrodynamics import configure
-from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import CircleReference, SineReference
 from auv_mujoco.suite.actions import THRUST_LIMITS, ThrustLimits, limit_actuators
@@ -34,17 +34,18 @@ from auv_mujoco.suite.common import (
     REWARD,
     AUVTask,
     HoldReference,
+    AUVEnvironment,
     PassivePhysics,
     Table1Terms,
-    check_noise,
-    make_environment,
 )
+from auv_mujoco.suite.options import check_environment_kwargs, check_task_kwargs
 from auv_mujoco.validation import check_positive
 
-__all__ = ["SUITE", "TIME_LIMITS", "DepthTrack", "Physics", "Physics6", "StationKeep",
+__all__ = ["SUITE", "TIME_LIMITS", "build", "DepthTrack", "Physics", "Physics6", "StationKeep",
            "Track", "TrackDisturbed", "get_model"]
 
-# Per-task default time limits [s]: the paper's 100 s run, one lap of the circle.
+# Per-task default time limits [s]: the paper's 100 s run, one lap of the circle (an
+# episode is a whole number of control steps: the default is rounded up to one).
 TIME_LIMITS = {"track_lissajous": 100.0, "track_noise": 100.0,
                "track_circle": 2.0 * math.pi / CircleReference().omega, "station_keep": 20.0,
                "depth_track": TIME_LIMIT6}
@@ -62,53 +63,73 @@ def get_model(params: AUVParams | None = None,
     return model, Table1Terms(ids=ids, coefficients=coefficients)
 
 
-@SUITE.add("benchmarking", "tracking", "no_reward_visualization")
-def track_lissajous(time_limit=TIME_LIMITS["track_lissajous"], random=None,
-                    thrust_limits=None, environment_kwargs=None):
+def build(task_name: str, task_kwargs=None, environment_kwargs=None) -> AUVEnvironment:
+    """The environment of task ``task_name`` (a key of :data:`SUITE`): both keyword
+    mappings checked against :data:`~.options.TASK_OPTIONS` before anything is built."""
+    env_kwargs = check_environment_kwargs(environment_kwargs)
+    kwargs = check_task_kwargs(task_name, task_kwargs, env_kwargs["n_sub_steps"],
+                               TIME_LIMITS[task_name])
+    physics, task = _BUILDERS[task_name](**{k: v for k, v in kwargs.items()
+                                            if k != "time_limit"})
+    return AUVEnvironment(task_name, physics, task, kwargs, env_kwargs)
+
+
+_BUILDERS = {}
+
+
+def _task(*tags):
+    """Register ``builder(**task_kwargs) -> (physics, task)`` as the dm_control factory
+    ``name(time_limit=None, ..., environment_kwargs=None)`` of the same name."""
+    def register(builder):
+        name = builder.__name__
+        _BUILDERS[name] = builder
+
+        def factory(environment_kwargs=None, **task_kwargs):
+            return build(name, task_kwargs, environment_kwargs)
+
+        factory.__name__ = factory.__qualname__ = name
+        factory.__doc__ = builder.__doc__
+        factory.builder = builder
+        return SUITE.add(*tags)(factory)
+    return register
+
+
+@_task("benchmarking", "tracking", "no_reward_visualization")
+def track_lissajous(random=None, thrust_limits=None):
     """The paper's path x_d = 8 sin(0.01 t), y_d = 10 sin(0.01 t) (Section 6)."""
-    task = Track(SineReference(), random=random, limits=thrust_limits)
-    return _environment(task, time_limit, environment_kwargs)
+    return _planar(Track(SineReference(), random=random, limits=thrust_limits))
 
 
-@SUITE.add("benchmarking", "tracking", "no_reward_visualization")
-def track_noise(time_limit=TIME_LIMITS["track_noise"], random=None, noise_std=0.1,
-                thrust_limits=None, environment_kwargs=None):
+@_task("benchmarking", "tracking", "no_reward_visualization")
+def track_noise(random=None, noise_std=0.1, thrust_limits=None):
     """The paper's path under the Eq. 33 disturbance E ~ N(0, noise_std^2) [N, N, N m]."""
-    task = TrackDisturbed(SineReference(), noise_std=noise_std, random=random,
-                          limits=thrust_limits)
-    return _environment(task, time_limit, environment_kwargs)
+    return _planar(TrackDisturbed(SineReference(), noise_std=noise_std, random=random,
+                                  limits=thrust_limits))
 
 
-@SUITE.add("benchmarking", "tracking", "no_reward_visualization")
-def track_circle(time_limit=TIME_LIMITS["track_circle"], random=None, thrust_limits=None,
-                 environment_kwargs=None):
+@_task("benchmarking", "tracking", "no_reward_visualization")
+def track_circle(random=None, thrust_limits=None):
     """A 5 m circle at 0.05 rad/s (``CircleReference``); the default is one lap."""
-    task = Track(CircleReference(), random=random, limits=thrust_limits)
-    return _environment(task, time_limit, environment_kwargs)
+    return _planar(Track(CircleReference(), random=random, limits=thrust_limits))
 
 
-@SUITE.add("benchmarking", "station", "no_reward_visualization")
-def station_keep(time_limit=TIME_LIMITS["station_keep"], random=None, thrust_limits=None,
-                 environment_kwargs=None):
+@_task("benchmarking", "station", "no_reward_visualization")
+def station_keep(random=None, thrust_limits=None):
     """Hold a random target pose from a random initial offset."""
-    return _environment(StationKeep(random=random, limits=thrust_limits), time_limit,
-                        environment_kwargs)
+    return _planar(StationKeep(random=random, limits=thrust_limits))
 
 
-@SUITE.add("benchmarking", "tracking", "six_dof", "no_reward_visualization")
-def depth_track(time_limit=TIME_LIMITS["depth_track"], random=None, thrust_limits=None,
-                depth_offset=0.5, tilt_offset=0.1, environment_kwargs=None):
+@_task("benchmarking", "tracking", "six_dof", "no_reward_visualization")
+def depth_track(random=None, thrust_limits=None, depth_offset=0.5, tilt_offset=0.1):
     """The 6-DOF vehicle on the paper's path, holding z = 0 and level attitude, from a
     random depth (+-depth_offset [m]) and roll and pitch (+-tilt_offset [rad])."""
     task = DepthTrack(SineReference(), random=random, limits=thrust_limits,
                       depth_offset=depth_offset, tilt_offset=tilt_offset)
-    return make_environment(Physics6.from_table1(limits=task.limits), task, time_limit,
-                            environment_kwargs)
+    return Physics6.from_table1(limits=task.limits), task
 
 
-def _environment(task, time_limit, environment_kwargs):
-    physics = Physics.from_table1(limits=task.limits)
-    return make_environment(physics, task, time_limit, environment_kwargs)
+def _planar(task):
+    return Physics.from_table1(limits=task.limits), task
 
 
 class Physics(PassivePhysics):
@@ -171,28 +192,44 @@ class Track(AUVTask):
 
 
 class TrackDisturbed(Track):
-    """Track under Eq. 33's disturbance: E drawn once per control step by
-    ``disturbance_sequence(n, noise_std, seed)`` with ``seed`` drawn from the task's
-    random state each episode, held over the step (Eq. 33)."""
+    """Track under Eq. 33's disturbance: E drawn once per control step, as
+    ``disturbance_sequence(n, noise_std, seed)`` draws it, with ``seed`` drawn from the
+    task's random state each episode, held over the step (Eq. 33). The sequence is drawn
+    in blocks of :attr:`BLOCK` steps, so an episode of any length holds one block."""
+
+    BLOCK = 4096  # control steps of E held at a time
 
     def __init__(self, reference, noise_std=0.1, random=None, limits=None):
-        self.noise_std = check_noise(noise_std)
+        self.noise_std = check_positive("noise_std", noise_std, allow_zero=True)
         self.seed = None
-        self._E = np.zeros((0, 3))
         self._k = 0
+        self._restart()
         super().__init__(reference, random=random, limits=limits)
+
+    def _restart(self) -> None:
+        self._rng, self._block, self._E = None, -1, np.zeros((0, 3))
 
     def initialize_episode(self, physics):
         super().initialize_episode(physics)
         self.seed = int(self.random.randint(np.iinfo(np.int32).max))
-        self._E, self._k = np.zeros((0, 3)), 0
+        self._k = 0
+        self._restart()
 
     def disturbance(self, k: int) -> np.ndarray:
-        """E of control step ``k`` (the sequence is regrown with the same seed)."""
-        if k >= len(self._E):
-            self._E = disturbance_sequence(max(2 * len(self._E), 1024, k + 1),
-                                           self.noise_std, self.seed)
-        return self._E[k]
+        """E of control step ``k`` [N, N, N m] (an earlier block is drawn again from the
+        seed)."""
+        block, i = divmod(k, self.BLOCK)
+        if block < self._block or self._rng is None:
+            self._rng, self._block = np.random.default_rng(self.seed), -1
+        while self._block < block:
+            with np.errstate(over="ignore"):  # checked below, with the step named
+                self._E = self._rng.standard_normal((self.BLOCK, 3)) * self.noise_std
+            self._block += 1
+        if not np.all(np.isfinite(self._E[i])):
+            raise ConfigError("noise_std", self.noise_std,
+                              f"a standard deviation whose Eq. 33 draws are finite (step {k} "
+                              f"drew E = {self._E[i].tolist()})")
+        return self._E[i]
 
     def before_step(self, action, physics):
         super().before_step(action, physics)

@@ -1,15 +1,28 @@
-"""Pieces the AUV domain shares: reward shape, timing, a fixed reference, the physics and
-task bases of the planar and the 6-DOF vehicle (the actions: :mod:`.actions`).
+"""Pieces the AUV domain shares: reward shape, a fixed reference, the physics and task
+bases of the planar and the 6-DOF vehicle, and the environment (:class:`AUVEnvironment`;
+the actions: :mod:`.actions`; the keywords each task takes: :mod:`.options`).
 
 Every number is a named field with its unit. Timing belongs to the environment: the
-control step must be a whole number of physics steps (:func:`control_steps`).
+control step must be a whole number of physics steps, an episode a whole number of
+control steps (:func:`~.options.control_steps`, :func:`~.options.episode_steps`).
+
+An environment after ``close()``, ``copy.copy``/``copy.deepcopy`` and a pickle round
+trip (:class:`AUVEnvironment`):
+
+- ``close()`` frees the MuJoCo data; ``reset``, ``step``, ``observation_spec``, copying
+  and pickling it afterwards raise :class:`~auv_mujoco.errors.ClosedError`; a second
+  ``close()`` does nothing.
+- ``copy.copy``, ``copy.deepcopy`` and ``pickle`` give an independent environment of
+  the same task, keywords and state (its own MuJoCo model and data, physics state,
+  held disturbance, task random state and episode, step count): it steps bit for bit
+  as the original would. (A shallow copy sharing one ``MjData`` is never made.)
 """
 
 from __future__ import annotations
 
 import collections
+import copy
 import dataclasses
-import inspect
 import math
 
 import mujoco as mj
@@ -21,15 +34,16 @@ from dm_control.suite import base
 from dm_control.utils import rewards
 from dm_env import specs
 
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ClosedError
 from auv_mujoco.mujoco import PassiveForces, VehicleIds
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
 from auv_mujoco.mujoco.vehicle6 import Vehicle6Ids
 from auv_mujoco.reference import Reference
 from auv_mujoco.suite.actions import ThrustLimits, check_action, thrust_limits
-from auv_mujoco.validation import check_finite, check_int, check_positive
+from auv_mujoco.suite.options import CONTROL_TIMESTEP, PHYSICS_TIMESTEP, episode_steps
 
 __all__ = [
+    "AUVEnvironment",
     "AUVTask",
     "CONTROL_TIMESTEP",
     "REWARD",
@@ -37,13 +51,9 @@ __all__ = [
     "PassivePhysics",
     "RewardShape",
     "Table1Terms",
-    "check_noise",
-    "control_steps",
-    "make_environment",
 ]
 
-CONTROL_TIMESTEP = 0.01  # [s] default: 10 physics steps of models/auv.xml's 1 ms
-_ENV_KWARGS = tuple(inspect.signature(control.Environment).parameters)[3:]
+_STATE = mj.mjtState.mjSTATE_INTEGRATION  # all that the next step depends on
 
 
 @dataclasses.dataclass(frozen=True)
@@ -153,8 +163,19 @@ class PassivePhysics(mujoco.Physics):
     def copy(self, share_model=False):
         new = super().copy(share_model=share_model)
         new._attach(self._terms)
+        new.set_disturbance(self.disturbance())
         new.after_reset()
         return new
+
+    def integration_state(self) -> np.ndarray:
+        """MuJoCo's full integration state (time, qpos, qvel, ctrl, warm start, mocap...)."""
+        state = np.empty(mj.mj_stateSize(self.model.ptr, _STATE))
+        mj.mj_getState(self.model.ptr, self.data.ptr, state, _STATE)
+        return state
+
+    def set_integration_state(self, state) -> None:
+        mj.mj_setState(self.model.ptr, self.data.ptr, np.asarray(state, np.float64), _STATE)
+        self.forward()
 
     def passive_forces(self) -> PassiveForces:
         """The table1 applied terms bound to this physics' current mjData."""
@@ -248,46 +269,73 @@ class AUVTask(base.Task):
         return eta_d[:2] - physics.pose()[:2]
 
 
-def check_noise(noise_std) -> float:
-    return check_positive("noise_std", noise_std, allow_zero=True)
+class AUVEnvironment(control.Environment):
+    """``control.Environment`` of the AUV task ``task_name``, built by its factory from
+    checked keywords: ``task_kwargs`` (with ``time_limit`` [s], a whole number of
+    control steps) and ``environment_kwargs`` (with ``n_sub_steps``), as given: the
+    environment's reported configuration.
 
-
-def control_steps(control_timestep, physics_timestep: float) -> int:
-    """Physics steps per control step; ConfigError unless a whole number >= 1."""
-    dt = check_finite("control_timestep", control_timestep)
-    ratio = dt / physics_timestep
-    n = round(ratio)
-    if n < 1 or abs(ratio - n) > 1e-8:
-        raise ConfigError("control_timestep", control_timestep,
-                          f"a whole multiple of the physics timestep {physics_timestep:g} s "
-                          f"(control_timestep / physics timestep = {ratio:g})")
-    return n
-
-
-def _time_limit(time_limit) -> float:
-    if time_limit == float("inf"):
-        return time_limit
-    return check_positive("time_limit", time_limit)
-
-
-def make_environment(physics, task, time_limit, environment_kwargs=None):
-    """``control.Environment`` with a validated time limit [s] and control step.
-
-    ``environment_kwargs`` may hold ``control_timestep`` [s] (default
-    :data:`CONTROL_TIMESTEP`) or ``n_sub_steps``, and ``flat_observation``,
-    ``legacy_step``.
+    ``step`` checks the action (:func:`~.actions.check_action`) even when it starts a
+    new episode instead; see the module for ``close``, copying and pickling.
     """
-    kwargs = dict(environment_kwargs or {})
-    for key in kwargs:
-        if key not in _ENV_KWARGS:
-            raise ConfigError(f"environment_kwargs.{key}", kwargs[key],
-                              "one of " + ", ".join(_ENV_KWARGS))
-    if "n_sub_steps" in kwargs:
-        if "control_timestep" in kwargs:
-            raise ConfigError("environment_kwargs", kwargs,
-                              "control_timestep or n_sub_steps, not both")
-        check_int("n_sub_steps", kwargs["n_sub_steps"], minimum=1)
-    else:
-        kwargs["n_sub_steps"] = control_steps(kwargs.pop("control_timestep", CONTROL_TIMESTEP),
-                                              physics.timestep())
-    return control.Environment(physics, task, time_limit=_time_limit(time_limit), **kwargs)
+
+    def __init__(self, task_name: str, physics, task, task_kwargs: dict,
+                 environment_kwargs: dict):
+        if physics.timestep() != PHYSICS_TIMESTEP:
+            raise RuntimeError(f"the AUV models' physics step is {PHYSICS_TIMESTEP:g} s, "
+                               f"got {physics.timestep():g} s")
+        self.task_name = task_name
+        self.task_kwargs = task_kwargs
+        self.environment_kwargs = environment_kwargs
+        self._closed = False
+        time_limit = task_kwargs["time_limit"]
+        super().__init__(physics, task, time_limit=time_limit, **environment_kwargs)
+        self._step_limit = episode_steps(time_limit, self.control_timestep())
+
+    def _open(self, operation: str) -> None:
+        if self._closed:
+            raise ClosedError(operation)
+
+    def reset(self):
+        self._open("reset")
+        return super().reset()
+
+    def step(self, action):
+        self._open("step")
+        return super().step(check_action(action, self._task.limits.names))
+
+    def observation_spec(self):
+        self._open("observation_spec")
+        return super().observation_spec()
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._physics.free()
+
+    def __copy__(self):
+        return copy.deepcopy(self)
+
+    def __reduce__(self):
+        self._open("copy or pickle")
+        state = {"physics": self._physics.integration_state(),
+                 "disturbance": self._physics.disturbance(), "task": self._task,
+                 "step_count": self._step_count, "reset_next_step": self._reset_next_step,
+                 "task_kwargs": self.task_kwargs}
+        kwargs = {k: v for k, v in self.task_kwargs.items() if k != "random"}
+        return (_restored, (self.task_name, kwargs, self.environment_kwargs, state))
+
+
+def _restored(task_name: str, task_kwargs: dict, environment_kwargs: dict,
+              state: dict) -> AUVEnvironment:
+    """A copied or unpickled environment: built afresh, then given the state."""
+    from auv_mujoco.suite.auv import build
+
+    env = build(task_name, task_kwargs, environment_kwargs)
+    env._task = state["task"]
+    env.task_kwargs = state["task_kwargs"]
+    env._physics.set_disturbance(state["disturbance"])
+    env._physics.set_integration_state(state["physics"])
+    env._step_count = state["step_count"]
+    env._reset_next_step = state["reset_next_step"]
+    return env

@@ -24,6 +24,7 @@ from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.suite.common import HoldReference
+from auv_mujoco.suite.options import SIX_DOF_GAINS, SIX_DOF_TASKS
 
 __all__ = ["ControllerPolicy", "run_episode"]
 
@@ -53,6 +54,13 @@ class ControllerPolicy:
         if not isinstance(controller, (str, Controller)):
             raise ConfigError("controller", controller,
                               "a registered controller name or a built Controller")
+        if not isinstance(controller, str) and (params is not None or gains is not None):
+            raise ConfigError("params" if params is not None else "gains",
+                              params if params is not None else gains,
+                              "None with a built Controller (it has its own; pass a "
+                              "registered controller name to use these)")
+        if gains is not None and len(self.task.limits.names) == 3:
+            _planar_gains(gains)
         if isinstance(controller, str):
             controller = make_controller(
                 controller, AUVParams() if params is None else params,
@@ -98,6 +106,17 @@ class ControllerPolicy:
             return np.array([pose[0], pose[1], psi]), nu
         return np.array([pose[0], pose[1], pose[4], math.atan2(pose[5], pose[6]),
                          math.atan2(pose[7], pose[8]), psi]), nu
+
+
+def _planar_gains(gains: ControllerGains) -> None:
+    """A planar task has no depth or attitude to regulate: those gains must keep their
+    defaults (:data:`~.options.SIX_DOF_GAINS`)."""
+    default = ControllerGains()
+    for name in SIX_DOF_GAINS:
+        if getattr(gains, name) != getattr(default, name):
+            raise ConfigError(f"gains.{name}", getattr(gains, name),
+                              f"its default {getattr(default, name)!r} on a planar task (the "
+                              f"depth and attitude gains act only on {', '.join(SIX_DOF_TASKS)})")
 
 
 def run_episode(env, policy) -> dict[str, np.ndarray]:
