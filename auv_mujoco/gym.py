@@ -32,7 +32,16 @@
   ``"chase"``; ``"overview"``, ``"side"``) at ``width`` x ``height`` off-screen, with the
   backend :mod:`auv_mujoco.suite` picks on a machine without a display.
 - ``task_kwargs`` and ``environment_kwargs`` are :func:`auv_mujoco.suite.load`'s
-  (``time_limit``, ``noise_std``, ``thrust_limits``, ``control_timestep``...).
+  (``time_limit``, ``noise_std``, ``thrust_limits``, ``control_timestep``...), checked
+  as it checks them; any other keyword of ``gymnasium.make`` is a ConfigError naming
+  the closest valid one. ``reset(seed=...)`` takes an integer from 0 to 2**32 - 1 (a
+  numpy integer too; not a float or a bool), ``options`` only None or ``{}``.
+- **Closing, copying, pickling**: after ``close()``, ``reset``, ``step`` and ``render``
+  raise :class:`auv_mujoco.errors.ClosedError` (a second ``close()`` does nothing);
+  ``copy.copy``, ``copy.deepcopy`` and ``pickle`` of an open environment give an
+  independent one in the same state, stepping as the original would (its own MuJoCo
+  data; :mod:`auv_mujoco.suite.common`). A Gymnasium wrapper's ``copy.copy`` is
+  Gymnasium's: a second wrapper of the same environment; deep-copy it instead.
 
 Why a thin wrapper of ours rather than a general dm_control converter (such as
 shimmy's ``DmControlCompatibilityV0``, which would do the seeding the same way): a
@@ -48,6 +57,8 @@ as policies (:class:`GymControllerPolicy`); the only new dependency is Gymnasium
 
 from __future__ import annotations
 
+import copy
+
 import gymnasium
 import numpy as np
 from dm_env import StepType, TimeStep
@@ -55,13 +66,15 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
 from auv_mujoco import suite
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ClosedError, ConfigError
+from auv_mujoco.suite.options import MAX_SEED, check_mapping
 from auv_mujoco.suite.policy import ControllerPolicy
-from auv_mujoco.validation import check_choice, check_int
+from auv_mujoco.validation import check_choice, check_int, closest_name
 
 __all__ = ["ENV_IDS", "AUVEnv", "GymControllerPolicy", "env_id", "register"]
 
-_MAX_SEED = 2**32  # np.random.RandomState takes seeds below this
+_KEYWORDS = ("task", "task_kwargs", "environment_kwargs", "render_mode", "width", "height",
+             "camera")
 # Parts of an observation that are sines and cosines (bounded by [-1, 1]): name -> indices.
 _UNIT_PARTS = {"pose": (2, 3), "target": (2, 3)}
 # The 6-DOF pose (x, y, sin psi, cos psi, z, sin/cos roll, sin/cos pitch).
@@ -84,11 +97,18 @@ class AUVEnv(gymnasium.Env):
 
     def __init__(self, task: str = "track_lissajous", *, task_kwargs: dict | None = None,
                  environment_kwargs: dict | None = None, render_mode: str | None = None,
-                 width: int = 320, height: int = 240, camera: str = "chase"):
+                 width: int = 320, height: int = 240, camera: str = "chase", **unknown):
+        for key, value in unknown.items():
+            near = closest_name(key, _KEYWORDS)
+            raise ConfigError(key, value, "a keyword of an auv_mujoco Gymnasium environment: "
+                              + ", ".join(_KEYWORDS)
+                              + ("" if near is None else f" (did you mean {near}?)"))
+        self._closed = True  # until built: nothing to free
         if render_mode is not None:
             check_choice("render_mode", render_mode, tuple(self.metadata["render_modes"]))
-        environment_kwargs = dict(environment_kwargs or {})
-        if environment_kwargs.get("flat_observation"):
+        environment_kwargs = check_mapping("environment_kwargs", environment_kwargs)
+        flat = environment_kwargs.get("flat_observation", False)
+        if flat is True or flat is np.True_:
             raise ConfigError("environment_kwargs.flat_observation", True,
                               "False or absent (the Gymnasium environment joins the "
                               "observations into one Box itself)")
@@ -137,9 +157,10 @@ class AUVEnv(gymnasium.Env):
         return {"time": float(physics.time()), "tau": np.array(physics.thrust(), np.float64)}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self._open("reset")
         if seed is not None:
-            seed = _int_in("seed", seed, 0, _MAX_SEED - 1)
-        if options:
+            seed = _int_in("seed", seed, 0, MAX_SEED)
+        if options is not None and (not isinstance(options, dict) or options):
             raise ConfigError("options", options, "None or {} (the AUV tasks take no reset "
                               "options; pass task_kwargs when making the environment)")
         super().reset(seed=seed)
@@ -152,7 +173,12 @@ class AUVEnv(gymnasium.Env):
         self._needs_reset = False
         return self._flatten(time_step.observation), self._info()
 
+    def _open(self, operation: str) -> None:
+        if self._closed:
+            raise ClosedError(operation)
+
     def step(self, action):
+        self._open("step")
         if self._needs_reset:
             raise ResetNeeded("call reset() before step(), and again after an episode ends "
                               "(terminated or truncated)")
@@ -168,6 +194,7 @@ class AUVEnv(gymnasium.Env):
     def render(self):
         """The current frame, ``(height, width, 3)`` uint8, if ``render_mode`` is
         ``"rgb_array"``; else None."""
+        self._open("render")
         if self.render_mode != "rgb_array":
             return None
         return self.dm_env.physics.render(self.height, self.width, camera_id=self.camera)
@@ -175,7 +202,14 @@ class AUVEnv(gymnasium.Env):
     def close(self) -> None:
         if not self._closed:
             self._closed = True
-            self.dm_env.physics.free()
+            self.dm_env.close()
+
+    def __copy__(self):
+        return copy.deepcopy(self)
+
+    def __getstate__(self):
+        self._open("copy or pickle")
+        return self.__dict__
 
 
 def _int_in(field: str, value, lo: int, hi: int) -> int:

@@ -34,8 +34,8 @@ from dm_control.suite import base
 from dm_control.utils import rewards
 from dm_env import specs
 
-from auv_mujoco.errors import ClosedError
-from auv_mujoco.mujoco import PassiveForces, VehicleIds
+from auv_mujoco.errors import ClosedError, DivergenceError
+from auv_mujoco.mujoco import PassiveForces, VehicleIds, capi
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
 from auv_mujoco.mujoco.vehicle6 import Vehicle6Ids
 from auv_mujoco.reference import Reference
@@ -188,8 +188,22 @@ class PassivePhysics(mujoco.Physics):
         return self._forces
 
     def step(self, nstep: int = 1) -> None:
-        with self.passive_forces().installed():
-            super().step(nstep)
+        """``nstep`` physics steps with the table1 terms. A state MuJoCo flags (a
+        non-finite or huge control, position, velocity or acceleration: it resets the
+        data then) is a DivergenceError naming the warnings and the time."""
+        t = float(self.data.time)
+        with capi.warnings_captured(), self.passive_forces().installed():
+            try:
+                super().step(nstep)
+            except control.PhysicsError:
+                names = [w.removeprefix("mjWARN_") for i, w in
+                         enumerate(mj.mjtWarning.__members__) if i < len(self.data.warning)
+                         and self.data.warning[i].number > 0]
+                text = capi.last_warning()
+                raise DivergenceError(t, int(round(t / self.timestep())),
+                                      "/".join(names) or "state", float("nan"),
+                                      "MuJoCo flagged the state" + (f": {text}" if text else "")
+                                      ) from None
 
     def forward(self) -> None:
         if self._terms is None:  # only while dm_control's constructor runs

@@ -28,8 +28,8 @@ from auv_mujoco.validation import (
     closest_name,
 )
 
-__all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS", "PHYSICS_TIMESTEP",
-           "SIX_DOF_GAINS", "SIX_DOF_TASKS", "TASK_OPTIONS", "check_environment_kwargs",
+__all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS", "MAX_THRUST_LIMIT", "PHYSICS_TIMESTEP",
+           "SIX_DOF_GAINS", "SIX_DOF_TASKS", "TASK_OPTIONS", "check_environment_kwargs", "check_mapping",
            "check_task_kwargs", "control_steps", "episode_steps"]
 
 PHYSICS_TIMESTEP = 0.001  # [s] models/auv.xml and models/auv6.xml (checked when built)
@@ -37,6 +37,7 @@ CONTROL_TIMESTEP = 0.01  # [s] default: 10 physics steps
 MAX_SEED = 2**32 - 1  # np.random.RandomState takes seeds up to this
 MAX_CONTROL_TIMESTEP = 1.0  # [s] as Scenario.dt
 MAX_SUB_STEPS = round(MAX_CONTROL_TIMESTEP / PHYSICS_TIMESTEP)
+MAX_THRUST_LIMIT = 1e6  # [N, N m] 200 times the defaults; MuJoCo refuses controls past 1e10
 MAX_DEPTH_OFFSET = 1e4  # [m] Scenario.position_limit's default: farther is a runaway
 MAX_TILT_OFFSET = math.pi / 2  # [rad] pitch beyond it leaves the ZYX Euler range
 
@@ -75,7 +76,7 @@ ELSEWHERE = {
 ENVIRONMENT_OPTIONS = ("control_timestep", "n_sub_steps", "flat_observation", "legacy_step")
 
 
-def _keys(field: str, kwargs) -> dict:
+def check_mapping(field: str, kwargs) -> dict:
     """``kwargs`` (None or a mapping of keyword names) as a dict."""
     if kwargs is None:
         return {}
@@ -123,7 +124,7 @@ def check_environment_kwargs(environment_kwargs) -> dict:
     """Checked ``environment_kwargs`` for ``control.Environment``: ``n_sub_steps`` (from
     ``control_timestep`` [s], default 0.01 s, or given, 1 to :data:`MAX_SUB_STEPS`),
     ``flat_observation`` and ``legacy_step`` (booleans), as given."""
-    kwargs = _keys("environment_kwargs", environment_kwargs)
+    kwargs = check_mapping("environment_kwargs", environment_kwargs)
     for key, value in kwargs.items():
         if key not in ENVIRONMENT_OPTIONS:
             raise _unknown("environment_kwargs", key, value, ENVIRONMENT_OPTIONS,
@@ -176,8 +177,13 @@ def _thrust_limits(kind):
         if isinstance(value, (ThrustLimits, ThrustLimits6)):
             raise ConfigError("thrust_limits", value, f"a {kind.__name__} or "
                               f"{len(kind().names)} positive numbers ({', '.join(kind().names)})")
-        return check_vector("thrust_limits", value, len(kind().names), positive=True,
-                            allow_zero=False)
+        limits = check_vector("thrust_limits", value, len(kind().names), positive=True,
+                              allow_zero=False)
+        for i, x in enumerate(limits):
+            if x > MAX_THRUST_LIMIT:
+                raise ConfigError(f"thrust_limits[{i}]", value[i],
+                                  f"> 0 and at most {MAX_THRUST_LIMIT:g} (N or N m)")
+        return limits
     return check
 
 
@@ -213,7 +219,7 @@ def check_task_kwargs(task: str, task_kwargs, n_sub_steps: int,
     (``time_limit`` None or absent: ``default_time_limit`` [s], rounded up to a whole
     control step;
     ``thrust_limits`` a sequence: as a tuple of floats)."""
-    kwargs = _keys("task_kwargs", task_kwargs)
+    kwargs = check_mapping("task_kwargs", task_kwargs)
     allowed = TASK_OPTIONS[task]
     for key, value in kwargs.items():
         if key not in allowed:
