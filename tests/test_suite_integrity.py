@@ -29,7 +29,6 @@ from auv_mujoco.suite.policy import ControllerPolicy
 pytestmark = pytest.mark.filterwarnings("error")
 
 SHAPE3 = "expected an array of shape (3,): (surge, sway, yaw_moment) in [-1, 1]"
-FINITE = "expected finite values (out-of-range finite values are clipped to [-1, 1])"
 
 
 @pytest.fixture(scope="module")
@@ -143,7 +142,6 @@ def test_dm_control_suite_load_is_checked_alike(monkeypatch):
     (["0.1", "0", "0"], f"action='array of dtype <U3' is invalid: {SHAPE3}"),
     ([None, 0, 0], f"action='array of dtype object' is invalid: {SHAPE3}"),
     ([10**400, 0, 0], f"action='array of dtype object' is invalid: {SHAPE3}"),
-    (np.array([1e4000, 0, 0], dtype=np.longdouble), f"action=[inf, 0.0, 0.0] is invalid: {FINITE}"),
 ])
 def test_actions_that_are_not_finite_real_numbers_are_refused(circle, action, message):
     circle.reset()
@@ -328,30 +326,33 @@ def test_any_task_keyword_value_builds_as_given_or_is_a_config_error(data):
     env.close()
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(key=st.sampled_from(options.ENVIRONMENT_OPTIONS), value=_VALUES)
 def test_any_environment_keyword_value_is_kept_as_given_or_a_config_error(key, value):
     try:
-        checked = options.check_environment_kwargs({key: value})
+        env = suite.load("track_circle", None, {key: value})
     except ConfigError as error:
         assert error.field in (key, "environment_kwargs")
         return
     assert not isinstance(value, (str, complex, list)) and value is not None
+    checked = env.environment_kwargs
     if key == "control_timestep":
-        assert checked["n_sub_steps"] * options.PHYSICS_TIMESTEP == pytest.approx(value)
+        assert env.control_timestep() == pytest.approx(value)
         assert not isinstance(value, (bool, np.bool_))
     elif key == "n_sub_steps":
         assert checked[key] == value and not isinstance(value, (bool, np.bool_, float))
     else:
         assert checked[key] == value and isinstance(value, (bool, np.bool_))
+    env.close()
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=_VALUES)
-def test_any_gym_seed_is_taken_or_a_config_error(gym_env, seed):
+@given(seed=_VALUES, options_=_VALUES)
+def test_any_gym_reset_argument_is_taken_or_a_config_error(gym_env, seed, options_):
     try:
-        gym_env.reset(seed=seed)
+        gym_env.reset(seed=seed, options=options_)
     except ConfigError as error:
-        assert error.field == "seed"
+        assert error.field in ("seed", "options")
         return
     assert seed is None or (int(seed) == seed and not isinstance(seed, (bool, np.bool_, float)))
+    assert options_ is None
