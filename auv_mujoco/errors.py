@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import reprlib
 
-__all__ = ["AUVError", "ClosedError", "ClusterError", "ConfigError", "DivergenceError", "RenderError",
+__all__ = ["AUVError", "ClosedError", "ClusterError", "ConfigError", "DivergenceError",
+           "RenderError",
            "short_repr"]
 
 _REPR = reprlib.Repr()

@@ -71,7 +71,8 @@ from auv_mujoco.suite.options import MAX_SEED, check_mapping
 from auv_mujoco.suite.policy import ControllerPolicy
 from auv_mujoco.validation import check_choice, check_int, closest_name
 
-__all__ = ["ENV_IDS", "AUVEnv", "GymControllerPolicy", "env_id", "register"]
+__all__ = ["ENV_IDS", "AUVEnv", "GymControllerPolicy", "env_id", "make_registered",
+           "register"]
 
 _KEYWORDS = ("task", "task_kwargs", "environment_kwargs", "render_mode", "width", "height",
              "camera")
@@ -248,11 +249,23 @@ class GymControllerPolicy:
         return self.policy(time_step)
 
 
+def make_registered(*, id_task: str, task=None, **kwargs) -> AUVEnv:
+    """What a registered id builds: its own task's :class:`AUVEnv` (a ``task`` keyword
+    naming another is a ConfigError: the id fixes it)."""
+    if task is not None and task != id_task:
+        raise ConfigError("task", task, f"{id_task!r} or absent: {ENV_IDS[id_task]} fixes "
+                          f"the task (make {ENV_IDS.get(task, 'another id')} instead)")
+    return AUVEnv(id_task, **kwargs)
+
+
+make_registered.metadata = AUVEnv.metadata  # what gymnasium.make reads of its creator
+
+
 def register() -> None:
     """Register :data:`ENV_IDS` with Gymnasium (done on import; repeating it is harmless)."""
     for task, name in ENV_IDS.items():
         if name not in gymnasium.registry:
-            gymnasium.register(name, entry_point=AUVEnv, kwargs={"task": task},
+            gymnasium.register(name, entry_point=make_registered, kwargs={"id_task": task},
                                max_episode_steps=None, nondeterministic=False)
 
 

@@ -254,6 +254,11 @@ def test_gym_keywords_are_checked(gym_env):
     assert str(info.value) == ("widht=64 is invalid: expected a keyword of an auv_mujoco "
                                "Gymnasium environment: task, task_kwargs, environment_kwargs, "
                                "render_mode, width, height, camera (did you mean width?)")
+    with pytest.raises(ConfigError) as info:
+        gymnasium.make("auv_mujoco/TrackCircle-v0", task="track_noise")
+    assert str(info.value) == ("task='track_noise' is invalid: expected 'track_circle' or "
+                               "absent: auv_mujoco/TrackCircle-v0 fixes the task (make "
+                               "auv_mujoco/TrackNoise-v0 instead)")
     with pytest.raises(ConfigError, match=r"^environment_kwargs=\[1\] is invalid"):
         auv_gym.AUVEnv("track_circle", environment_kwargs=[1])
     with pytest.raises(ConfigError, match=r"^flat_observation=1 is invalid: expected True or"):
@@ -304,7 +309,7 @@ _KEYWORDS = sorted({(task, key) for task, keys in suite.TASK_OPTIONS.items() for
 def _as_given(reported, value) -> bool:
     if isinstance(reported, tuple):  # thrust_limits: a sequence kept as its floats
         return len(reported) == len(value) and all(r == v and type(v) is not bool
-                                                   for r, v in zip(reported, value))
+                                                   for r, v in zip(reported, value, strict=True))
     return reported is value
 
 

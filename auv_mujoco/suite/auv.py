@@ -32,9 +32,9 @@ from auv_mujoco.suite.actions import THRUST_LIMITS, ThrustLimits, limit_actuator
 from auv_mujoco.suite.auv6 import TIME_LIMIT6, DepthTrack, Physics6
 from auv_mujoco.suite.common import (
     REWARD,
+    AUVEnvironment,
     AUVTask,
     HoldReference,
-    AUVEnvironment,
     PassivePhysics,
     Table1Terms,
 )

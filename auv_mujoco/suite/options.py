@@ -28,9 +28,10 @@ from auv_mujoco.validation import (
     closest_name,
 )
 
-__all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS", "MAX_THRUST_LIMIT", "PHYSICS_TIMESTEP",
-           "SIX_DOF_GAINS", "SIX_DOF_TASKS", "TASK_OPTIONS", "check_environment_kwargs", "check_mapping",
-           "check_task_kwargs", "control_steps", "episode_steps"]
+__all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS",
+           "MAX_THRUST_LIMIT", "PHYSICS_TIMESTEP", "SIX_DOF_GAINS", "SIX_DOF_TASKS",
+           "TASK_OPTIONS", "check_environment_kwargs", "check_mapping", "check_task_kwargs",
+           "control_steps", "episode_steps"]
 
 PHYSICS_TIMESTEP = 0.001  # [s] models/auv.xml and models/auv6.xml (checked when built)
 CONTROL_TIMESTEP = 0.01  # [s] default: 10 physics steps
@@ -66,7 +67,8 @@ ELSEWHERE = {
     "duration": "time_limit [s] is the suite's episode length",
     "seed": "random (an integer seed or a numpy RandomState) seeds the suite's tasks",
     "dt": "environment_kwargs control_timestep [s] is the suite's control step",
-    "control_timestep": "it is an environment keyword: environment_kwargs={'control_timestep': ...}",
+    "control_timestep": "it is an environment keyword: "
+                        "environment_kwargs={'control_timestep': ...}",
     "n_sub_steps": "it is an environment keyword: environment_kwargs={'n_sub_steps': ...}",
     "environment_kwargs": "pass it as load's own environment_kwargs argument",
 }
