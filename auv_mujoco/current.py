@@ -23,6 +23,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.validation import shown
 from auv_mujoco.validation import check_finite, check_positive, check_range
 
 __all__ = ["Current", "MAX_SPEED", "as_current", "current_sequence"]
@@ -67,6 +68,10 @@ def as_current(value) -> Current | None:
     if not isinstance(value, Mapping):
         raise ConfigError("current", value, "None, a Current(speed, direction, std, "
                           "time_constant) or a mapping of those fields")
+    for key in value:
+        if not isinstance(key, str):
+            raise ConfigError("current", shown(key), "a mapping with string field names: "
+                              + ", ".join(Current.field_names()))
     unknown = sorted(set(value) - set(Current.field_names()))
     if unknown:
         raise ConfigError(f"current.{unknown[0]}", value[unknown[0]],

@@ -343,7 +343,7 @@ def _inactive(cls, fields: dict, scenario, gains):
         param_overrides=dict(fields["vehicle"]), perturbation=dict(fields["perturbation"]),
         scenario_overrides=dict(fields["scenario"]),
         engine_options=dict(fields["engine_options"]), seed=fields["seed"],
-        noise_std=fields["noise_std"], current=scenario.current)
+        noise_std=fields["noise_std"], current=scenario.current, n_steps=scenario.n_steps)
 
 
 def _drop(fields: dict, name: str) -> None:

@@ -19,12 +19,14 @@ from auv_mujoco.validation import (
     check_vector,
 )
 
-__all__ = ["DOFS", "MAX_THRUST_OFFSET", "Scenario"]
+__all__ = ["DOFS", "MAX_NOISE_STD", "MAX_THRUST_OFFSET", "MIN_DT", "Scenario"]
 
 DOFS = (3, 6)  # the planar vehicle and the vehicle free in six degrees of freedom
 MAX_THRUST_OFFSET = 1.0  # [m] per component: the hull is 1.5 m long, 0.5 m across
 
 MAX_STEPS = 50_000_000
+MIN_DT = 1e-6  # [s]: a microsecond step is far below any vehicle's time scale
+MAX_NOISE_STD = 1e6  # [N]: a thousand times the controller's largest force
 # duration / dt may miss a whole number by float rounding (100 / 0.001 = 100000.00000000001);
 # a run is a whole number of steps, so anything farther off than this is refused.
 STEP_TOLERANCE = 1e-9
@@ -54,9 +56,17 @@ def _check_perturbation(value) -> tuple[tuple[str, float], ...]:
     if isinstance(value, dict):
         value = tuple(value.items())
     try:
-        pairs = tuple((str(k), v) for k, v in value)
+        pairs = tuple((k, v) for k, v in value)
     except (TypeError, ValueError):
         raise ConfigError(field, value, "a mapping {parameter: relative change}") from None
+    names = [k for k, _ in pairs]
+    for k in names:
+        if not isinstance(k, str):
+            raise ConfigError(f"{field}.{k!r}", dict(pairs).get(k), "a parameter name (a string)")
+    if len(set(names)) != len(names):
+        twice = next(k for k in names if names.count(k) > 1)
+        raise ConfigError(f"{field}.{twice}", [v for k, v in pairs if k == twice],
+                          "one relative change per parameter")
     AUVParams().perturbed(dict(pairs))  # names and ranges, errors name the field
     return tuple(sorted(pairs))
 
@@ -100,6 +110,8 @@ class Scenario:
         p = "Scenario."
         set_(self, "duration", check_positive(p + "duration", self.duration))
         set_(self, "dt", check_range(p + "dt", self.dt, 0.0, 1.0, hi_open=False))
+        if self.dt < MIN_DT:
+            raise ConfigError(p + "dt", self.dt, f"a step in [{MIN_DT:g}, 1] s")
         if self.dt > self.duration:
             raise ConfigError(p + "dt", self.dt, f"<= duration ({self.duration:g} s)")
         if self.duration / self.dt > MAX_STEPS:
@@ -108,6 +120,9 @@ class Scenario:
         _check_whole_steps(self.duration, self.dt)
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
         set_(self, "noise_std", check_positive(p + "noise_std", self.noise_std, allow_zero=True))
+        if self.noise_std > MAX_NOISE_STD:
+            raise ConfigError(p + "noise_std", self.noise_std,
+                              f"a disturbance sigma in [0, {MAX_NOISE_STD:g}] N")
         check_choice(p + "reference", self.reference, REFERENCES)
         set_(self, "plant_perturbation", _check_perturbation(self.plant_perturbation))
         dof = self.dof

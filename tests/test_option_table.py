@@ -372,3 +372,30 @@ def test_gain_modes_name_real_modes():
     for name, (mode, values) in GAIN_MODES.items():
         assert name in ControllerGains.field_names() and mode in ControllerGains.field_names()
         assert all(isinstance(getattr(ControllerGains(), mode), str) for _ in values)
+
+
+# --- every error a user can provoke is a package error -----------------------------------
+@pytest.mark.parametrize("kwargs, line", [
+    ({"current": {1: 2, "speed": 0.1}},
+     "current=1 is invalid: expected a mapping with string field names: speed, direction, "
+     "std, time_constant"),
+    ({"plant_perturbation": [("mass", 0.1), ("mass", 0.2)]},
+     "Scenario.plant_perturbation.mass=[0.1, 0.2] is invalid: expected one relative change "
+     "per parameter"),
+    ({"plant_perturbation": {3: 0.1}},
+     "Scenario.plant_perturbation.3=0.1 is invalid: expected a parameter name (a string)"),
+    ({"dt": 1e-300, "duration": 1e-299}, "Scenario.dt=1e-300 is invalid: expected a step in "
+                                         "[1e-06, 1] s"),
+    ({"noise_std": 1e308}, "Scenario.noise_std=1e+308 is invalid: expected a disturbance "
+                           "sigma in [0, 1e+06] N"),
+    ({"memory_window": 6}, "memory_window=6 is invalid: expected an option that acts on this "
+                           "run: a window of 6 samples spans the whole run (6 samples): the "
+                           "same run as full memory (memory_window=None), so it would have "
+                           "no effect"),
+])
+def test_odd_api_inputs_are_one_package_error(kwargs, line):
+    with pytest.raises(ConfigError) as info:
+        simulate("hybrid", **{"duration": 0.05, "dt": 0.01, **kwargs})
+    assert str(info.value) == line
+    assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=5).metadata["gains"][
+        "memory_window"] == 5

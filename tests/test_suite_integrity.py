@@ -179,9 +179,12 @@ def test_the_disturbance_of_a_long_episode_holds_one_block():
 def test_policy_options_without_effect_are_refused(circle):
     with pytest.raises(ConfigError) as info:
         ControllerPolicy(circle, "pd", gains=ControllerGains(depth_kp=10.0))
-    assert str(info.value) == ("gains.depth_kp=10.0 is invalid: expected its default 265.0 on "
-                               "a planar task (the depth and attitude gains act only on "
-                               "depth_track)")
+    assert str(info.value) == ("gains.depth_kp=10.0 is invalid: expected an option that acts "
+                               "on this policy: depth_kp acts on the free vehicle only, and "
+                               "this run's vehicle is 'planar', so it would have no effect")
+    with pytest.raises(ConfigError, match=r"^gains\.K1=\(2\.0, 2\.0\) is invalid: expected an "
+                                          r"option that acts on this policy: K1 is read by"):
+        ControllerPolicy(circle, "fsmc", gains=ControllerGains(K1=(2.0, 2.0)))
     built = make_controller("pd", AUVParams(), ControllerGains(), SineReference(), 0.01)
     with pytest.raises(ConfigError, match=r"^gains=ControllerGains\(.*expected None with a "
                                           r"built Controller"):

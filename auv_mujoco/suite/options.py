@@ -27,6 +27,7 @@ from auv_mujoco.validation import (
     check_vector,
     closest_name,
 )
+from auv_mujoco.vehicles import FREE
 
 __all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS",
            "MAX_THRUST_LIMIT", "PHYSICS_TIMESTEP", "SIX_DOF_GAINS", "SIX_DOF_TASKS",
@@ -55,9 +56,9 @@ TASK_OPTIONS: dict[str, tuple[str, ...]] = {
     "depth_track": (*_COMMON, "depth_offset", "tilt_offset"),
 }
 SIX_DOF_TASKS = ("depth_track",)
-# ControllerGains fields that act on a 6-DOF task only (the depth and attitude regulator).
-SIX_DOF_GAINS = ("attitude", "depth_kp", "depth_kd", "roll_kp", "roll_kd", "pitch_kp",
-                 "pitch_kd")
+# ControllerGains fields that act on a 6-DOF task only (the depth and attitude regulator):
+# the free vehicle's own gains.
+SIX_DOF_GAINS = FREE.gains
 # Options of simulate/Scenario that no suite task has: name -> what to do instead.
 ELSEWHERE = {
     "current": "no suite task has a current (simulate(..., current=...) has one)",

@@ -24,7 +24,6 @@ from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.suite.common import HoldReference
-from auv_mujoco.suite.options import SIX_DOF_GAINS, SIX_DOF_TASKS
 
 __all__ = ["ControllerPolicy", "run_episode"]
 
@@ -59,8 +58,8 @@ class ControllerPolicy:
                               params if params is not None else gains,
                               "None with a built Controller (it has its own; pass a "
                               "registered controller name to use these)")
-        if gains is not None and len(self.task.limits.names) == 3:
-            _planar_gains(gains)
+        if gains is not None and isinstance(controller, str):
+            _check_gains(controller, gains, len(self.task.limits.names))
         if isinstance(controller, str):
             controller = make_controller(
                 controller, AUVParams() if params is None else params,
@@ -108,15 +107,24 @@ class ControllerPolicy:
                          math.atan2(pose[7], pose[8]), psi]), nu
 
 
-def _planar_gains(gains: ControllerGains) -> None:
-    """A planar task has no depth or attitude to regulate: those gains must keep their
-    defaults (:data:`~.options.SIX_DOF_GAINS`)."""
+def _check_gains(controller: str, gains: ControllerGains, dof: int) -> None:
+    """Gains that would have no effect on this controller and task's vehicle are
+    refused (the option table, :mod:`auv_mujoco.vehicles.options`): a planar task has
+    no depth or attitude to regulate; the FSMC reads no K1..K3."""
+    from auv_mujoco.controllers import CONTROLLERS
+    from auv_mujoco.vehicles import vehicle_of_dof
+    from auv_mujoco.vehicles.options import inactive_options
+
+    CONTROLLERS.lookup(controller)  # an unknown name: its own error first
     default = ControllerGains()
-    for name in SIX_DOF_GAINS:
-        if getattr(gains, name) != getattr(default, name):
-            raise ConfigError(f"gains.{name}", getattr(gains, name),
-                              f"its default {getattr(default, name)!r} on a planar task (the "
-                              f"depth and attitude gains act only on {', '.join(SIX_DOF_TASKS)})")
+    given = {name: getattr(gains, name) for name in ControllerGains.field_names()
+             if getattr(gains, name) != getattr(default, name)}
+    found = inactive_options(vehicle=vehicle_of_dof(dof), engine="mujoco",
+                             controller=controller, gains=gains, gain_overrides=given)
+    if found:
+        raise ConfigError(f"gains.{found[0].field}", found[0].value,
+                          f"an option that acts on this policy: {found[0].why}, so it would "
+                          "have no effect")
 
 
 def run_episode(env, policy) -> dict[str, np.ndarray]:

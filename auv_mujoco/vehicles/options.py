@@ -25,7 +25,8 @@ Where the facts live:
 Rules that follow: a nominal parameter (``params``) acts when the plant reads it or the
 controller's model does; a plant perturbation (Eq. 8) acts only when the plant reads
 it; the disturbance ``seed`` acts only when something random is drawn (``noise_std > 0``
-or a Gauss-Markov current, ``current.std > 0``).
+or a Gauss-Markov current, ``current.std > 0``); a ``memory_window`` acts only when it is
+shorter than the run.
 """
 
 from __future__ import annotations
@@ -78,14 +79,16 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
                      gain_overrides: Mapping, param_overrides: Mapping = {},  # noqa: B006
                      perturbation: Mapping = {}, scenario_overrides: Mapping = {},  # noqa: B006
                      engine_options: Mapping = {}, seed: int = 0,  # noqa: B006
-                     noise_std: float = 0.0, current=None) -> list[Inactive]:
+                     noise_std: float = 0.0, current=None,
+                     n_steps: int | None = None) -> list[Inactive]:
     """Every given option that has no effect on the run, in a fixed order (gains,
     nominal parameters, perturbation, scenario, seed, engine options); empty when all act.
 
     ``controller``: a registered controller's name, or None for a callable;
     ``gains``: the run's full :class:`~auv_mujoco.controllers.ControllerGains` (for the
     modes); the ``*_overrides``, ``perturbation`` and ``engine_options``: the values
-    given (non-default), by name."""
+    given (non-default), by name; ``n_steps``: the run's length in steps, if known (a
+    memory window that spans the whole run is full memory)."""
     from auv_mujoco.controllers import CONTROLLERS
 
     out: list[Inactive] = []
@@ -103,6 +106,10 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
             users = [c for c in CONTROLLERS if name in CONTROLLERS.lookup(c).gains_used]
             why = (f"{name} is read by the {_names(users)} controller(s), not by "
                    f"{controller!r}")
+        elif name == "memory_window" and n_steps is not None and value is not None \
+                and value >= n_steps + 1:
+            why = (f"a window of {value} samples spans the whole run ({n_steps + 1} "
+                   "samples): the same run as full memory (memory_window=None)")
         elif name in GAIN_MODES and getattr(gains, GAIN_MODES[name][0]) not in \
                 GAIN_MODES[name][1]:
             mode, values = GAIN_MODES[name]
