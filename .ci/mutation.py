@@ -83,6 +83,8 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/current.py": SIX,
     "auv_mujoco/mujoco/vehicle6.py": SIX,
     "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
+    "auv_mujoco/vehicles/": ["tests/test_option_table.py"],
+    "auv_mujoco/runconfig.py": ["tests/test_option_table.py", "tests/test_runconfig.py"],
 }
 FALLBACK_TESTS = MODEL + GL + LAWS + MUJOCO
 SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,

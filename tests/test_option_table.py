@@ -121,7 +121,7 @@ def test_the_parameter_table_says_which_parameters_and_perturbations_act(dof, co
 
 
 def test_under_mujocos_fluid_model_table1_damping_does_not_act(monkeypatch):
-    kwargs = dict(SHORT, **EXCITED[3], hydrodynamics="fluid")
+    kwargs = dict(SHORT, **EXCITED[3], hydrodynamics="fluid", compiled=False)
     with pytest.raises(ConfigError, match=r"^plant_perturbation\.X_u=0\.5 is invalid: "
                        r"expected an option that acts on this run: the 'planar' vehicle's "
                        r"plant under MuJoCo's fluid model \(hydrodynamics='fluid'\) does "
