@@ -399,3 +399,35 @@ def test_odd_api_inputs_are_one_package_error(kwargs, line):
     assert str(info.value) == line
     assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=5).metadata["gains"][
         "memory_window"] == 5
+
+
+_GAIN_VALUES = {name: [_changed(name, getattr(ControllerGains(), name)),
+                       getattr(ControllerGains(), name)]
+                for name in ControllerGains.field_names()}
+
+
+@settings(max_examples=40, deadline=None)
+@given(controllers=st.lists(st.sampled_from(sorted(CONTROLLERS)), min_size=1, max_size=3,
+                            unique=True),
+       name=st.sampled_from(sorted(_GAIN_VALUES)), dof=st.sampled_from([3, 6]),
+       both=st.booleans())
+def test_a_sweep_over_a_gain_runs_it_where_it_acts_and_only_there(controllers, name, dof,
+                                                                  both):
+    changed, default = _GAIN_VALUES[name]
+    values = (changed, default) if both else (changed,)
+    spec = SweepSpec(controllers=tuple(controllers), gains={name: values}, duration=1.0,
+                     dt=0.01, scenario={"dof": dof} if dof == 6 else {})
+    vehicle = vehicle_of_dof(dof)
+    acts_on = [c for c in controllers
+               if not _verdict(vehicle, c, ControllerGains(), **{name: changed})]
+    try:
+        runs = spec.runs()
+    except ConfigError as exc:
+        assert not acts_on and exc.field == f"sweep.gains.{name}"
+        return
+    assert acts_on
+    for run in runs:  # every run is one RunConfig would accept as it is
+        assert RunConfig(**{f.name: getattr(run, f.name) for f in dataclasses.fields(run)})
+        assert (name in dict(run.gains)) <= (run.controller in acts_on)
+    per_controller = {c: sum(r.controller == c for r in runs) for c in controllers}
+    assert per_controller == {c: len(values) if c in acts_on else 1 for c in controllers}
