@@ -23,8 +23,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.validation import shown
-from auv_mujoco.validation import check_finite, check_positive, check_range
+from auv_mujoco.validation import check_finite, check_positive, check_range, shown
 
 __all__ = ["Current", "MAX_SPEED", "as_current", "current_sequence"]
 

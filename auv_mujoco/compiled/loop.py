@@ -21,6 +21,7 @@ from auv_mujoco.laws.jit import kernel
 from auv_mujoco.laws.records import gl_arrays, limits, new_memory
 from auv_mujoco.laws.records import vehicle as vehicle_record
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.vehicles import PLANAR
 
 __all__ = ["LawState", "raise_failed_check", "run_blocks", "run_loop", "run_steps"]
 
@@ -114,7 +115,7 @@ def _planar_in_a_current(ctrl, plant_engine, scenario, E, ready, current):
 
     free = dataclasses.replace(scenario, dof=6)
     t, eta, nu, tau = loop6.run_loop(ctrl, plant_engine.free_plant, free, E, ready, current)
-    planar = [0, 1, 5]  # (x, y, psi), (u, v, r), (X, Y, N)
+    planar = list(PLANAR.slots)  # (x, y, psi), (u, v, r), (X, Y, N)
     return t, eta[:, planar], nu[:, planar], tau[:, planar]
 
 

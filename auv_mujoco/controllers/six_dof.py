@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 
 from auv_mujoco.laws import control as law
+from auv_mujoco.vehicles import PLANAR as PLANAR_VEHICLE
 
 __all__ = ["PLANAR", "SixDof"]
 
-PLANAR = (0, 1, 5)  # (x, y, psi) in eta and (u, v, r) in nu, (X, Y, N) in tau
+PLANAR = PLANAR_VEHICLE.slots  # (x, y, psi) in eta and (u, v, r) in nu, (X, Y, N) in tau
 
 
 class SixDof:

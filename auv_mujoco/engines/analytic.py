@@ -9,6 +9,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws import vehicle as law
 from auv_mujoco.laws import vehicle6 as law6
 from auv_mujoco.laws.records import vehicle, vehicle6
+from auv_mujoco.vehicles import PLANAR
 
 __all__ = ["AnalyticEngine", "AnalyticEngine6", "rk4_step"]
 
@@ -49,7 +50,8 @@ class AnalyticEngine(Engine):
     def state(self):
         if self._free is not None:
             eta, nu = self._free.state()
-            return eta[[0, 1, 5]], nu[[0, 1, 5]]
+            slots = list(PLANAR.slots)
+            return eta[slots], nu[slots]
         return self._x[:3].copy(), self._x[3:].copy()
 
     def step(self, tau, disturbance, current=None):

@@ -149,7 +149,7 @@ def check_memory(specs: Sequence[RunSpec], sim_kwargs: dict, n_steps: int, worke
             "--duration", sim_kwargs["duration"],
             f"a job that fits in memory: {len(specs)} runs of {n_steps} steps each "
             f"(--duration {sim_kwargs['duration']:g} s / --dt {sim_kwargs['dt']:g} s) on "
-            f"{processes} process{'es' if processes > 1 else ''} need about {format_bytes(need)}, and "
-            f"{format_bytes(room)} is available; shorten --duration, raise --dt, lower --workers "
-            "or run fewer runs")
+            f"{processes} process{'es' if processes > 1 else ''} need about "
+            f"{format_bytes(need)}, and {format_bytes(room)} is available; shorten "
+            "--duration, raise --dt, lower --workers or run fewer runs")
     return need
