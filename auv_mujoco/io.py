@@ -37,7 +37,8 @@ def partial_files() -> list[str]:
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path in the target's directory; rename it onto ``path`` on
-    success, delete it on any error (including KeyboardInterrupt)."""
+    success, delete it on any error (including KeyboardInterrupt). An OSError that
+    names no other file is raised again naming ``path``."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     with _partial_lock:
@@ -47,9 +48,12 @@ def atomic_path(path):
     try:
         yield Path(tmp)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.errno and exc.filename in (None, tmp):
+            # name the file being written (a writer's error often names none)
+            raise OSError(exc.errno, os.strerror(exc.errno), str(path)) from exc
         raise
     finally:
         with _partial_lock:

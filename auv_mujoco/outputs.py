@@ -9,12 +9,16 @@
   running job is refused; so is one that already holds results, unless the user asks
   to overwrite (then the previous results are removed first, so old and new runs
   cannot mix), or the caller resumes by design (a sweep: ``reuse=True``).
+- Once the lock is held, the package's own temporaries that a killed earlier job left
+  behind (:func:`leftover_temporaries`) are removed, whatever else the directory holds:
+  no job of the package can be writing them any more.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -23,11 +27,19 @@ from pathlib import Path
 from auv_mujoco.errors import ConfigError
 
 __all__ = ["LOCK_NAME", "DirectoryLock", "check_writable", "claim_directory",
-           "new_default_directory"]
+           "leftover_temporaries", "new_default_directory"]
 
 LOCK_NAME = ".auv_mujoco.lock"
 _RESULT_FILES = ("study.json", "report.html", "report.md", "claims.json")
 _RESULT_DIRS = ("figures", "videos")
+_PROBE_PREFIX = ".write-check."
+# The package's own temporary names, and only those (tempfile's random part is 8 of
+# [a-z0-9_]): auv_mujoco.io.atomic_path's ".<name>.<random>.tmp", the write probe of
+# check_writable ".write-check.<random>", and whole-folder saves ".<name>.tmp-<suffix>"
+# (directories).
+_TEMP_FILES = (re.compile(r"\..+\.[a-z0-9_]{8}\.tmp"),
+               re.compile(re.escape(_PROBE_PREFIX) + r"[a-z0-9_]{8}"))
+_TEMP_DIR = re.compile(r"\..+\.tmp-.+")
 
 
 def check_writable(option: str, directory: Path) -> Path:
@@ -36,7 +48,7 @@ def check_writable(option: str, directory: Path) -> Path:
     directory = Path(directory)
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=directory)
+        fd, probe = tempfile.mkstemp(prefix=_PROBE_PREFIX, dir=directory)
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
@@ -108,8 +120,41 @@ def _results_in(directory: Path) -> list[Path]:
               if (directory / n).is_dir() and any((directory / n).iterdir())]
     found += [p for p in directory.iterdir()
               if p.is_dir() and (p / "metadata.json").exists()]
-    found += list(directory.glob(".*.tmp"))
     return sorted(set(found))
+
+
+def leftover_temporaries(directory: Path) -> list[Path]:
+    """The package's temporaries in ``directory`` and its immediate subdirectories (where
+    a job writes: its run folders, figures/, videos/, runs/): files and folders named
+    as the package names its temporaries (see ``_TEMP_FILES``, ``_TEMP_DIR``), nothing
+    else; symbolic links are not followed."""
+    found = []
+    folders = [Path(directory)]
+    for depth in (0, 1):
+        below = []
+        for folder in folders:
+            try:
+                entries = list(os.scandir(folder))
+            except OSError:
+                continue
+            for entry in entries:
+                is_dir = entry.is_dir(follow_symlinks=False)
+                if is_dir and _TEMP_DIR.fullmatch(entry.name):
+                    found.append(Path(entry.path))
+                elif not is_dir and any(p.fullmatch(entry.name) for p in _TEMP_FILES):
+                    found.append(Path(entry.path))
+                elif is_dir and depth == 0:
+                    below.append(Path(entry.path))
+        folders = below
+    return sorted(found)
+
+
+def _remove(path: Path) -> None:
+    with contextlib.suppress(FileNotFoundError):
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
 
 
 def claim_directory(directory: Path, option: str, *, overwrite: bool = False,
@@ -129,6 +174,8 @@ def claim_directory(directory: Path, option: str, *, overwrite: bool = False,
                           "a directory no other job is using (another auv_mujoco job is "
                           "writing there now: wait for it or choose another directory)")
     lock = DirectoryLock(directory, fd)
+    for path in leftover_temporaries(directory):  # a killed job's: none is being written
+        _remove(path)
     if reuse:
         return lock
     previous = _results_in(directory)
@@ -140,9 +187,5 @@ def claim_directory(directory: Path, option: str, *, overwrite: bool = False,
                           f"a new or empty directory: it holds earlier results ({names}); "
                           "pass --overwrite to replace them")
     for path in previous:
-        with contextlib.suppress(FileNotFoundError):
-            if path.is_dir():
-                shutil.rmtree(path)
-            else:
-                path.unlink()
+        _remove(path)
     return lock

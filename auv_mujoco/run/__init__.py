@@ -16,10 +16,12 @@ from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.run.cli import build_parser
 from auv_mujoco.run.execute import RunsFailed
 from auv_mujoco.run.job import config_error_line, prepare, run_job
+from auv_mujoco.streams import guarded_command
 
 __all__ = ["build_parser", "main"]
 
 
+@guarded_command
 def main(argv: list[str] | None = None) -> int:
     """Run the job of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     with InterruptWatch() as watch:

@@ -29,6 +29,7 @@ from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.outputs import claim_directory
 from auv_mujoco.processes import InterruptWatch
+from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import (
     number,
@@ -219,6 +220,7 @@ def _report_line(rows) -> str:
     return "success: " + ", ".join(parts)
 
 
+@guarded_command
 def main(argv: list[str] | None = None) -> int:
     """Run the sweep of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     try:

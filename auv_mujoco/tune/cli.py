@@ -32,6 +32,7 @@ from pathlib import Path
 from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
+from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.parse import (
     number,
     parse_assignment,
@@ -200,6 +201,7 @@ def spec_from_args(args) -> TuneSpec:
     return TuneSpec(**kwargs)
 
 
+@guarded_command
 def main(argv: list[str] | None = None) -> int:
     """Run the study of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     try:
