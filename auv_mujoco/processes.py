@@ -1,7 +1,7 @@
 """Worker processes and signals: pools that end with their parent, interrupts that clean up.
 
 - :func:`process_pool` is every local pool of the package (simulation runs, sweeps,
-  rendering): *spawned* interpreters (safe beside threads, the same on every platform)
+  rendering), of at most :data:`MAX_WORKERS` processes: *spawned* interpreters (safe beside threads, the same on every platform)
   whose initializer makes each worker end soon after its parent does. A watchdog thread
   notices the parent is gone (``os.getppid()`` changes when a process is re-parented)
   and ends the worker; SIGTERM and SIGINT end it too. Before it exits, a worker removes
@@ -35,11 +35,25 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 from auv_mujoco import io
+from auv_mujoco.errors import ConfigError
+from auv_mujoco.validation import check_int
 
-__all__ = ["PARENT_POLL_S", "InterruptWatch", "WorkerPool", "process_pool", "remove_on_exit",
-           "stop_pool"]
+__all__ = ["MAX_WORKERS", "PARENT_POLL_S", "InterruptWatch", "WorkerPool", "check_workers",
+           "process_pool", "remove_on_exit", "stop_pool"]
 
 PARENT_POLL_S = 0.2  # how often a worker checks that its parent is alive [s]
+# The most worker processes one pool may have: each is a whole interpreter (about 150 MB
+# with the package loaded); more than this exhausts a machine's memory or process table.
+MAX_WORKERS = 256
+
+
+def check_workers(field: str, workers, minimum: int = 1) -> int:
+    """A worker count from ``minimum`` to :data:`MAX_WORKERS`, else a ConfigError
+    naming ``field``."""
+    n = check_int(field, workers)
+    if not minimum <= n <= MAX_WORKERS:
+        raise ConfigError(field, workers, f"an integer from {minimum} to {MAX_WORKERS}")
+    return n
 _extra_paths: set[str] = set()
 _exiting = threading.Lock()
 
@@ -140,6 +154,7 @@ class WorkerPool(ProcessPoolExecutor):
 
     def __init__(self, workers: int, initializer=None, initargs=(), *,
                  main_module: bool = True):
+        workers = check_workers("workers", workers)
         self._children_before = {p.pid for p in multiprocessing.active_children()}
         self.max_workers = workers
         super().__init__(workers, mp_context=_spawn_context(main_module),

@@ -14,6 +14,7 @@ from auv_mujoco.clitools import CommandParser
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError
+from auv_mujoco.processes import MAX_WORKERS
 from auv_mujoco.render.settings import (
     CAMERAS,
     MAX_FPS,
@@ -130,8 +131,9 @@ def _study_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
                    help="TOML file with [vehicle], [controller], [scenario]; the options "
                         "above override its scenario")
-    g.add_argument("--workers", type=_number("int", 1, strict=False), default=None,
-                   metavar="N", help="simulation processes (default: one per core)")
+    g.add_argument("--workers", type=_number("int", 1, False, MAX_WORKERS), default=None,
+                   metavar="N", help=f"simulation processes, 1 to {MAX_WORKERS} (default: one "
+                   "per core)")
 
 
 def _output_options(p: argparse.ArgumentParser) -> None:

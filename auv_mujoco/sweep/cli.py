@@ -28,7 +28,7 @@ from pathlib import Path
 from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.outputs import claim_directory
-from auv_mujoco.processes import InterruptWatch
+from auv_mujoco.processes import MAX_WORKERS, InterruptWatch, check_workers
 from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import (
@@ -48,8 +48,9 @@ from auv_mujoco.sweep.summary import aggregate, summary_rows, write_summary
 __all__ = ["build_parser", "main", "spec_from_args"]
 
 DEFAULT_OUT = Path("sweep_out")
+MAX_RUNS = 1_000_000  # runs in one sweep: more would fill memory before the first run
 
-EPILOG = """\
+EPILOG = f"""\
 checks: every option and the --config file are checked before the first run; a bad
 value is one line naming it and the allowed range. Options that contradict each other
 are refused, not silently chosen between: --random (its draws replace the seeds x
@@ -57,9 +58,13 @@ noise x perturb grid) with --seeds, --noise or --perturb; --dask with --workers;
 same field twice in --perturb, --gain or --random-perturb, or the same ENGINE:KEY twice
 in --engine-option (give several values in one option: --perturb mass=-0.2,0,0.2).
 
+limits: --workers at most {MAX_WORKERS} processes; at most {MAX_RUNS} runs in one sweep.
+
 exit status: 0 every run done; 1 some run failed or the sweep failed while running (a
 lost cluster, an output that could not be written); 2 bad input (nothing was run);
-130 interrupted (finished runs are kept: rerun the same command to resume)."""
+3 every run done and written, but stdout or stderr failed (full, a closed pipe: one
+line on stderr names it); 130/143 interrupted (finished runs are kept: rerun the same
+command to resume)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -99,8 +104,8 @@ def build_parser() -> argparse.ArgumentParser:
         "window [s] (default half the duration)")
     add("--tolerance", type=number("float", 0.0, strict=True),
         help="success bound on max |e_x|, |e_y| [m] (0.1)")
-    add("--workers", type=number("int", 0), help="local worker processes; 0 runs in this "
-        f"process (default: CPU count, {os.cpu_count()})")
+    add("--workers", type=number("int", 0), help=f"local worker processes, 0 to {MAX_WORKERS}; "
+        f"0 runs in this process (default: CPU count, {os.cpu_count()})")
     add("--dask", metavar="ADDRESS", help="run on an existing Dask scheduler, e.g. "
         "tcp://127.0.0.1:8786 (instead of the local pool; not with --workers)")
     add("--out", type=path_text, help=f"sweep directory (default {DEFAULT_OUT})")
@@ -149,6 +154,8 @@ def _check_conflicts(args) -> None:
                 raise ConfigError(flag, value, f"no {flag} with --random (its draws replace "
                                   "the --seeds x --noise x --perturb grid: set them with "
                                   "--random-seed, --random-noise, --random-perturb)")
+    if args.workers is not None:
+        check_workers("--workers", args.workers, minimum=0)
     if args.dask is not None and args.workers is not None:
         raise ConfigError("--workers", args.workers, "no --workers with --dask (the Dask "
                           "cluster's workers run the sweep; --workers sizes a local pool)")
@@ -213,6 +220,24 @@ def _random_from_args(args, base: dict | None) -> dict | None:
     return random
 
 
+def check_size(spec: SweepSpec) -> int:
+    """The number of runs ``spec`` plans (before duplicates are merged), counted without
+    expanding it; a ConfigError above :data:`MAX_RUNS`."""
+    n = len(spec.engines) * len(spec.controllers)
+    for _, values in spec.gains:
+        n *= len(values)
+    if spec.random is not None:
+        n *= spec.random.draws
+    else:
+        n *= len(spec.noise) * len(spec.seeds)
+        for _, values in spec.perturb:
+            n *= len(values)
+    if n > MAX_RUNS:
+        raise ConfigError("sweep", f"{n} runs", f"at most {MAX_RUNS} runs in one sweep "
+                          "(fewer seeds, draws or grid values; or split it into sweeps)")
+    return n
+
+
 def _report_line(rows) -> str:
     parts = []
     for entry in aggregate(rows, ("controller",)):
@@ -245,6 +270,7 @@ def _sweep(args) -> int:
     try:  # input: all of it checked before the first run
         spec, execution = spec_from_args(args)
         out = Path(execution.get("out", DEFAULT_OUT))
+        check_size(spec)
         runs = spec.runs()
         if args.dry_run:
             done = len(runs) - len(RunStore(out).missing(runs))

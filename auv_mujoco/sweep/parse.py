@@ -21,6 +21,7 @@ __all__ = ["number", "parse_assignment", "parse_floats", "parse_names", "parse_o
            "parse_scalar", "parse_seeds", "parse_value", "path_text"]
 
 WORDS = {"none": None, "true": True, "false": False}
+MAX_SEEDS = 1_000_000  # seeds one list may expand to
 
 
 def _items(flag: str, text: str) -> list[str]:
@@ -57,6 +58,8 @@ def parse_seeds(flag: str, text: str | None) -> tuple[int, ...] | None:
         if len(bounds) == 1:
             seeds.append(bounds[0])
         elif len(bounds) == 2 and bounds[1] > bounds[0]:
+            if len(seeds) + bounds[1] - bounds[0] > MAX_SEEDS:  # before it fills memory
+                raise ConfigError(flag, item, f"at most {MAX_SEEDS} seeds in all")
             seeds.extend(range(*bounds))
         else:
             raise ConfigError(flag, item, "a range START:STOP with STOP > START")

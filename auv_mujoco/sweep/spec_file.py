@@ -35,6 +35,7 @@ from pathlib import Path
 
 from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.processes import check_workers
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import parse_seeds
 from auv_mujoco.validation import MAX_NESTING, check_int, check_nesting, check_path
@@ -118,7 +119,7 @@ def _execution(execution: dict, source: str) -> dict:
     """``workers`` (an integer >= 0), ``dask`` (a scheduler address), ``out`` (a path)."""
     p = f"{source}[sweep]."
     if "workers" in execution:
-        execution["workers"] = check_int(p + "workers", execution["workers"], minimum=0)
+        execution["workers"] = check_workers(p + "workers", execution["workers"], minimum=0)
     if "dask" in execution:
         dask = execution["dask"]
         if not isinstance(dask, str) or not dask.strip():
