@@ -361,3 +361,41 @@ def test_matrix_signals(cli, phase, signame, tmp_path):
     kept = {"run": "analytic-hybrid/metrics.json", "sweep": "runs/*.json",
             "tune": "trials.csv"}[cli]
     assert bool(list(out.glob(kept))) == (phase != "simulate")  # what finished is kept
+
+
+# --- bounds and leftovers, checked before anything runs ---------------------------------
+
+@pytest.mark.parametrize("cli, argv, line", [
+    ("run", ["--workers", "257"],
+     "error: argument --workers: expected an integer from 1 to 256, got '257'"),
+    ("sweep", ["--workers", "257"],
+     "error: --workers=257 is invalid: expected an integer from 0 to 256"),
+    ("sweep", ["--seeds", "0:2000000"],
+     "error: --seeds='0:2000000' is invalid: expected at most 1000000 seeds in all"),
+    ("sweep", ["--random", "600000", "--controllers", "pd,fsmc"],
+     "error: sweep='1200000 runs' is invalid: expected at most 1000000 runs in one sweep "
+     "(fewer seeds, draws or grid values; or split it into sweeps)"),
+])
+def test_unbounded_resources_are_refused_before_any_run(cli, argv, line, tmp_path,
+                                                         monkeypatch):
+    status, out, err = _in_process(cli, [*argv, "--out", str(tmp_path / "o")], monkeypatch)
+    assert status == 2 and out == ""
+    assert _one_line(err) == line
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_new_job_removes_only_the_packages_leftover_temporaries(tmp_path):
+    out = tmp_path / "o"
+    ours = [".study.json.ab12_x9z.tmp", "analytic-pd/.trajectory.parquet.0a1b2c3d.tmp",
+            ".write-check.k2j4h5g6", "runs/.0123456789abcdef.json.zz99yy88.tmp"]
+    theirs = ["notes.tmp", ".notes.tmp", "a.b.12345678.tmp", "keep/.x.ab12cd34.tmp.bak",
+              "deep/er/.x.json.ab12cd34.tmp"]
+    for name in ours + theirs:
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+        (out / name).write_text("x")
+    (out / ".analytic-pd.tmp-4242").mkdir()  # a whole-folder save cut short
+    (out / ".analytic-pd.tmp-4242" / "metadata.json").write_text("{")
+    with claim_directory(out, "--out"):  # temporaries are not results: not refused
+        left = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    assert left == sorted([*theirs, ".auv_mujoco.lock"])
+    assert not (out / ".analytic-pd.tmp-4242").exists()

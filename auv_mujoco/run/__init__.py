@@ -2,7 +2,9 @@
 
 ``main(argv)`` returns the exit status: 0 on success, 2 for a bad option or an output
 that cannot be written (one line on stderr naming it, nothing simulated), 1 for a run
-that failed (e.g. diverged: the other runs still finish and are written), 130 when
+that failed (e.g. diverged: the other runs still finish and are written), 3 for a job
+that completed and wrote every file but whose stdout or stderr failed (a full disk, a
+pipe whose reader has gone: see :mod:`auv_mujoco.streams`), 130 when
 interrupted by Ctrl-C and 143 by SIGTERM (files already written are complete; nothing
 is left half-written, and no worker process outlives the job).
 """

@@ -47,7 +47,12 @@ examples:
   python -m auv_mujoco.run --engine analytic --controller hybrid --duration 100 --out runs/h
   python -m auv_mujoco.run --duration 20 --no-video --out runs/quick
   python -m auv_mujoco.run --dof 6 --six-dof-controller fsmc,hybrid --out runs/six
-  python -m auv_mujoco.run --speed 20 --width 480 --height 360 --camera overview"""
+  python -m auv_mujoco.run --speed 20 --width 480 --height 360 --camera overview
+
+exit status: 0 done; 1 a run failed or an output could not be written (one line names
+it; the other runs are written); 2 bad input (nothing was run); 3 done and every file
+written, but stdout or stderr failed (full, a closed pipe: one line on stderr names it);
+130/143 interrupted (files written so far are complete)."""
 
 # ConfigError fields raised by the dataclasses -> the option a user would fix.
 OPTION_OF_FIELD = {

@@ -62,6 +62,7 @@ given on the command line override the file.
 
 exit status: 0 the study holds its total; 1 it failed while running (storage lost,
 a worker died, an output could not be written); 2 bad input (nothing was run);
+3 done, but stdout or stderr failed (full, a closed pipe: one line on stderr names it);
 130/143 interrupted (finished trials are kept: rerun the same command to continue)."""
 
 
