@@ -2,7 +2,9 @@
 
 ``main(argv)`` returns the exit status: 0 on success, 2 for a bad option or an output
 that cannot be written (one line on stderr naming it, nothing simulated), 1 for a run
-that failed (e.g. diverged: the other runs still finish and are written), 130 when
+that failed (e.g. diverged: the other runs still finish and are written), 3 for a job
+that completed and wrote every file but whose stdout or stderr failed (a full disk, a
+pipe whose reader has gone: see :mod:`auv_mujoco.streams`), 130 when
 interrupted by Ctrl-C and 143 by SIGTERM (files already written are complete; nothing
 is left half-written, and no worker process outlives the job).
 """
@@ -16,10 +18,12 @@ from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.run.cli import build_parser
 from auv_mujoco.run.execute import RunsFailed
 from auv_mujoco.run.job import config_error_line, prepare, run_job
+from auv_mujoco.streams import guarded_command
 
 __all__ = ["build_parser", "main"]
 
 
+@guarded_command
 def main(argv: list[str] | None = None) -> int:
     """Run the job of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     with InterruptWatch() as watch:

@@ -14,6 +14,7 @@ from auv_mujoco.clitools import CommandParser
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError
+from auv_mujoco.processes import MAX_WORKERS
 from auv_mujoco.render.settings import (
     CAMERAS,
     MAX_FPS,
@@ -46,7 +47,12 @@ examples:
   python -m auv_mujoco.run --engine analytic --controller hybrid --duration 100 --out runs/h
   python -m auv_mujoco.run --duration 20 --no-video --out runs/quick
   python -m auv_mujoco.run --dof 6 --six-dof-controller fsmc,hybrid --out runs/six
-  python -m auv_mujoco.run --speed 20 --width 480 --height 360 --camera overview"""
+  python -m auv_mujoco.run --speed 20 --width 480 --height 360 --camera overview
+
+exit status: 0 done; 1 a run failed or an output could not be written (one line names
+it; the other runs are written); 2 bad input (nothing was run); 3 done and every file
+written, but stdout or stderr failed (full, a closed pipe: one line on stderr names it);
+130/143 interrupted (files written so far are complete)."""
 
 # ConfigError fields raised by the dataclasses -> the option a user would fix.
 OPTION_OF_FIELD = {
@@ -130,8 +136,9 @@ def _study_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
                    help="TOML file with [vehicle], [controller], [scenario]; the options "
                         "above override its scenario")
-    g.add_argument("--workers", type=_number("int", 1, strict=False), default=None,
-                   metavar="N", help="simulation processes (default: one per core)")
+    g.add_argument("--workers", type=_number("int", 1, False, MAX_WORKERS), default=None,
+                   metavar="N", help=f"simulation processes, 1 to {MAX_WORKERS} (default: one "
+                   "per core)")
 
 
 def _output_options(p: argparse.ArgumentParser) -> None:

@@ -32,6 +32,7 @@ from pathlib import Path
 from auv_mujoco.clitools import CommandParser
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
+from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.parse import (
     number,
     parse_assignment,
@@ -61,6 +62,7 @@ given on the command line override the file.
 
 exit status: 0 the study holds its total; 1 it failed while running (storage lost,
 a worker died, an output could not be written); 2 bad input (nothing was run);
+3 done, but stdout or stderr failed (full, a closed pipe: one line on stderr names it);
 130/143 interrupted (finished trials are kept: rerun the same command to continue)."""
 
 
@@ -200,6 +202,7 @@ def spec_from_args(args) -> TuneSpec:
     return TuneSpec(**kwargs)
 
 
+@guarded_command
 def main(argv: list[str] | None = None) -> int:
     """Run the study of ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     try:
