@@ -10,11 +10,11 @@ from pathlib import Path
 import pytest
 
 from auv_mujoco import ConfigError, Scenario, simulate
+from auv_mujoco import memory as memory_module
 from auv_mujoco.render.settings import MAX_FRAMES, RenderSettings, check_video, frame_times
 from auv_mujoco.run import execute as execute_module
 from auv_mujoco.run import main
 from auv_mujoco.run import plan as plan_module
-from auv_mujoco import memory as memory_module
 from auv_mujoco.run.plan import estimated_peak_bytes, plan_study
 
 ROOT = Path(__file__).resolve().parents[1]
