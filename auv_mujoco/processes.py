@@ -5,7 +5,7 @@
   whose initializer makes each worker end soon after its parent does. A watchdog thread
   notices the parent is gone (``os.getppid()`` changes when a process is re-parented)
   and ends the worker; SIGTERM and SIGINT end it too. Before it exits, a worker removes
-  the partial files it was writing (every :func:`auv_mujoco.io.atomic_path` temporary)
+  the partial files it was writing (every :mod:`auv_mujoco.io` temporary, file or folder)
   and any file registered with :func:`remove_on_exit`, so a killed job leaves nothing
   half-written.
 - ``process_pool(n, main_module=False)`` starts workers that do not re-import the parent's
@@ -56,7 +56,7 @@ def _end_worker(status: int) -> None:
         return
     for path in [*io.partial_files(), *_extra_paths]:
         with contextlib.suppress(OSError):
-            os.unlink(path)
+            io.discard(path)  # a file, or a folder being written whole
     os._exit(status)
 
 

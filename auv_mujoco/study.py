@@ -21,7 +21,6 @@ import json
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
-from auv_mujoco.io import write_json
 from auv_mujoco.metrics import steady_metrics
 from auv_mujoco.result import Result
 from auv_mujoco.runconfig import RunConfig
@@ -153,11 +152,9 @@ class Study:
 def save_run(directory, spec: RunSpec, result: Result, format: str = "parquet") -> Path:
     """Write one run under ``directory/spec.label``: the Result files (the trajectory in
     ``format``, see :data:`auv_mujoco.result.FORMATS`) plus ``steady_metrics.json`` and
-    ``spec.json``; each file whole or not at all."""
-    d = result.save(Path(directory) / spec.label, format=format)
-    write_json(d / STEADY_FILE, steady_metrics(result))
-    write_json(d / "spec.json", spec.as_dict())
-    return d
+    ``spec.json``, all as one unit (:meth:`Result.save`'s ``extra`` files)."""
+    return result.save(Path(directory) / spec.label, format=format,
+                       extra={STEADY_FILE: steady_metrics(result), "spec.json": spec.as_dict()})
 
 
 def _read_json(path: Path) -> dict:

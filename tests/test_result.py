@@ -72,8 +72,8 @@ def test_parquet_is_the_compact_default_and_none_keeps_only_metrics(short_run, t
 def test_load_rejects_missing_or_foreign_files(tmp_path):
     with pytest.raises(ConfigError, match="trajectory.parquet or trajectory.csv"):
         Result.load(tmp_path)
-    (tmp_path / "trajectory.csv").write_text("a,b\n1,2\n")
-    with pytest.raises(ConfigError, match="header"):
+    (tmp_path / "trajectory.csv").write_text("a,b\n1,2\n")  # a CSV alone is no saved run
+    with pytest.raises(ConfigError, match="no metadata.json"):
         Result.load(tmp_path)
 
 
@@ -225,30 +225,38 @@ def test_simulated_run_leaves_the_reference_out(short_run, tmp_path):
     np.testing.assert_array_equal(short_run.t, np.arange(501) * 1e-3)
 
 
-def test_a_changed_reference_is_refused_not_returned(tmp_path):
-    import pyarrow.parquet as pq
+def test_a_changed_reference_is_refused_not_returned(tmp_path, monkeypatch):
+    import auv_mujoco.reference as reference
 
     synthetic(3).save(tmp_path)
-    path = tmp_path / "trajectory.parquet"
-    table = pq.read_table(path)
-    info = json.loads(table.schema.metadata[b"auv_mujoco"])
-    info["eta_d"]["params"]["omega"] = 0.02
-    meta = {b"auv_mujoco": json.dumps(info).encode()}
-    pq.write_table(table.replace_schema_metadata(meta), path)
+    original = reference.make_reference
+
+    class Shifted:  # a path law that has changed since the run was saved
+        def __init__(self, ref):
+            self.ref = ref
+
+        def sample(self, t):
+            return self.ref.sample(t) + 1e-12
+
+    monkeypatch.setattr(reference, "make_reference",
+                        lambda *a, **k: Shifted(original(*a, **k)))
     with pytest.raises(ConfigError, match="bit for bit"):
         Result.load(tmp_path)
 
 
-def test_files_without_schema_metadata_still_load(tmp_path):
+def test_runs_saved_by_earlier_versions_are_refused(tmp_path):
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     r = synthetic(3)
     columns = {name: r.table()[:, i] for i, name in enumerate(CSV_COLUMNS)}
     pq.write_table(pa.table(columns), tmp_path / "trajectory.parquet")  # as written before
-    assert_bit_identical(Result.load(tmp_path), r)
-    pq.write_table(pa.table({"t": r.t, "x": r.eta[:, 0]}), tmp_path / "trajectory.parquet")
-    with pytest.raises(ConfigError, match="columns t,x,y,psi"):
+    with pytest.raises(ConfigError, match="no metadata.json"):
+        Result.load(tmp_path)
+    (tmp_path / "metadata.json").write_text(json.dumps(r.metadata))  # no record of the files
+    with pytest.raises(ConfigError, match=r"metadata.json='no saved_run record' is "
+                                          r"invalid: expected a run saved by Result.save of "
+                                          r"this version"):
         Result.load(tmp_path)
 
 
