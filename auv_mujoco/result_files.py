@@ -279,11 +279,11 @@ def _check_finite(result) -> None:
         if bad.size:
             row = int(bad[0])
             if a.ndim == 1:
-                where, value = "", a[row]
+                where, value = "", float(a[row])
             else:
                 col = int(np.flatnonzero(~np.isfinite(a[row]))[0])
                 column = names[field][col] if field != "tau" else f"tau_{names[field][col]}"
-                where, value = f" ({column})", a[row, col]
+                where, value = f" ({column})", float(a[row, col])
             raise ConfigError(f"Result.{field}", f"{value!r} at row {row}{where}",
                               "finite values (a run that diverged is not saved)")
 
@@ -434,7 +434,7 @@ def _record(path: Path, record) -> dict:
         raise ConfigError(f"{path}: {top}format", fmt, "one of " + ", ".join(map(repr,
                                                                                  FORMATS)))
     field(record, "metadata_sha256", str, top)
-    if not isinstance(record.get("config_hash"), (str, type(None))):
+    if "config_hash" not in record or not isinstance(record["config_hash"], (str, type(None))):
         raise ConfigError(f"{path}: {top}config_hash", record.get("config_hash"),
                           "a str or null")
     files = field(record, "files", dict, top)
@@ -512,7 +512,7 @@ def _read_parquet(path: Path, data: bytes, record: dict) -> dict[str, np.ndarray
     import pyarrow.parquet as pq
 
     try:
-        table = pq.read_table(pa.BufferReader(data), page_checksum_verification=True)
+        table = pq.ParquetFile(pa.BufferReader(data), page_checksum_verification=True).read()
     except (pa.ArrowException, OSError, ValueError) as exc:
         raise ConfigError(str(path), "unreadable", "an Apache Parquet file ("
                           + " ".join(str(exc).split())[:200] + ")") from None
