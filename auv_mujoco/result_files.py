@@ -493,7 +493,7 @@ def _read_checked(path: Path, expected: dict) -> bytes:
 
 
 def _read_csv(path: Path, data: bytes) -> dict[str, np.ndarray]:
-    first = data.split(b"\n", 1)[0].decode("ascii", "replace").strip()
+    first = data[:data.find(b"\n")].decode("ascii", "replace").strip()
     header = tuple(first.split(","))
     if header not in COLUMNS.values():
         raise ConfigError(str(path), ",".join(header), "header " + " or ".join(
