@@ -132,12 +132,15 @@ def save(result, directory, *, t_from: float = 0.0, format: str = "parquet",
     _check_extra(extra)
     _check_finite(result)
     d = Path(directory)
+    target = Path(os.path.abspath(d))  # "." and "a/.." name the folder itself
+    if target.parent == target:
+        raise ConfigError("directory", str(d), "a folder for the run, not the root")
     _check_replaceable(d, extra)
     documents = {METRICS: json_text(result.metrics(t_from))}
     documents.update((name, _extra_text(name, obj)) for name, obj in extra.items())
     config_hash = meta.get("config_hash")
-    d.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_directory(d) as tmp:
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_directory(target) as tmp:
         files, trajectory = {}, None
         if format != "none":
             name = TRAJECTORY_FILES[format]
@@ -268,7 +271,7 @@ def _extra_text(name: str, obj) -> str:
 def _check_finite(result) -> None:
     """Every array holds real, finite numbers; else a ConfigError naming the column."""
     names = dict(zip(FIELDS[1:], (ETA_NAMES[result.dof], NU_NAMES[result.dof], ETA_D_NAMES,
-                                  TAU_NAMES[result.dof])))
+                                  TAU_NAMES[result.dof]), strict=True))
     for field in FIELDS:
         a = np.asarray(getattr(result, field))
         if a.dtype.kind not in "fiub":
@@ -422,7 +425,7 @@ def _record(path: Path, record) -> dict:
     def field(obj, key, kind, where):
         value = obj.get(key) if isinstance(obj, dict) else None
         if not isinstance(value, kind) or isinstance(value, bool):
-            raise ConfigError(f"{path}: {where}{key}", value, f"a {_kind_name(kind)}")
+            raise ConfigError(f"{path}: {where}{key}", value, _kind_name(kind))
         return value
 
     top = f"{RECORD_KEY}."
@@ -469,7 +472,7 @@ def _record(path: Path, record) -> dict:
 
 
 def _kind_name(kind) -> str:
-    return {int: "int", str: "str", dict: "JSON object"}[kind]
+    return {int: "an int", str: "a str", dict: "a JSON object"}[kind]
 
 
 def _read_checked(path: Path, expected: dict) -> bytes:
@@ -525,8 +528,8 @@ def _read_parquet(path: Path, data: bytes, record: dict) -> dict[str, np.ndarray
                   and info["config_hash"] == record["config_hash"]
                   and info["dof"] == trajectory["dof"])
     except (KeyError, TypeError, ValueError):
-        raise ConfigError(str(path), "schema metadata", "the auv_mujoco schema metadata "
-                          "Result.save writes (columns, derived, rows, sha256, config_hash)") from None
+        raise ConfigError(str(path), "schema metadata", "the auv_mujoco schema metadata Result"
+                          ".save writes (columns, derived, rows, sha256, config_hash)") from None
     if not agrees:
         raise ConfigError(str(path), "schema metadata", "rows, column digests and "
                           "config_hash as its metadata.json records")

@@ -129,7 +129,8 @@ def test_a_stale_trajectory_beside_a_run_is_refused(tmp_path):
 
 def bit_positions(size: int, count: int, seed: int):
     rng = np.random.default_rng(seed)
-    return list(zip(rng.integers(0, size, count).tolist(), rng.integers(0, 8, count).tolist()))
+    return list(zip(rng.integers(0, size, count).tolist(), rng.integers(0, 8, count).tolist(),
+                    strict=True))
 
 
 @pytest.mark.parametrize("reference", [True, False])
@@ -226,7 +227,7 @@ def test_damaged_metadata_is_named(tmp_path):
         with pytest.raises(ConfigError, match=message):
             Result.load(tmp_path)
     for key, value, message in [
-            ("version", "2", r"saved_run.version='2' is invalid: expected a int"),
+            ("version", "2", r"saved_run.version='2' is invalid: expected an int"),
             ("version", 3, r"saved_run.version=3 is invalid: expected 2"),
             ("format", "zip", r"saved_run.format='zip' is invalid"),
             ("files", [], r"saved_run.files=\[\] is invalid: expected a JSON object"),
@@ -508,3 +509,13 @@ TestSaveLoadMachine = SaveLoadMachine.TestCase
 TestSaveLoadMachine.settings = settings(max_examples=20, stateful_step_count=10,
                                         deadline=None, derandomize=True,
                                         suppress_health_check=[HealthCheck.too_slow])
+
+
+def test_a_run_saved_as_the_current_directory_is_replaced_whole(tmp_path, monkeypatch):
+    d = tmp_path / "run"
+    tiny(23).save(d)
+    monkeypatch.chdir(d)
+    tiny(24).save(".", format="csv")
+    monkeypatch.chdir(tmp_path)
+    assert sorted(os.listdir(d)) == ["metadata.json", "metrics.json", "trajectory.csv"]
+    assert same(Result.load(d), tiny(24)) and sorted(os.listdir(tmp_path)) == ["run"]
