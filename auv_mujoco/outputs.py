@@ -35,11 +35,12 @@ _RESULT_DIRS = ("figures", "videos")
 _PROBE_PREFIX = ".write-check."
 # The package's own temporary names, and only those (tempfile's random part is 8 of
 # [a-z0-9_]): auv_mujoco.io.atomic_path's ".<name>.<random>.tmp", the write probe of
-# check_writable ".write-check.<random>", and whole-folder saves ".<name>.tmp-<suffix>"
-# (directories).
+# check_writable ".write-check.<random>", and auv_mujoco.io.atomic_directory's
+# whole-folder saves ".<name>.<random>.tmp" (directories: the run being written, or the
+# run it replaced, not yet removed).
 _TEMP_FILES = (re.compile(r"\..+\.[a-z0-9_]{8}\.tmp"),
                re.compile(re.escape(_PROBE_PREFIX) + r"[a-z0-9_]{8}"))
-_TEMP_DIR = re.compile(r"\..+\.tmp-.+")
+_TEMP_DIR = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
 
 
 def check_writable(option: str, directory: Path) -> Path:

@@ -393,9 +393,9 @@ def test_a_new_job_removes_only_the_packages_leftover_temporaries(tmp_path):
     for name in ours + theirs:
         (out / name).parent.mkdir(parents=True, exist_ok=True)
         (out / name).write_text("x")
-    (out / ".analytic-pd.tmp-4242").mkdir()  # a whole-folder save cut short
-    (out / ".analytic-pd.tmp-4242" / "metadata.json").write_text("{")
+    (out / ".analytic-pd.k3j_9x2q.tmp").mkdir()  # a whole-folder save cut short
+    (out / ".analytic-pd.k3j_9x2q.tmp" / "metadata.json").write_text("{")
     with claim_directory(out, "--out"):  # temporaries are not results: not refused
         left = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
     assert left == sorted([*theirs, ".auv_mujoco.lock"])
-    assert not (out / ".analytic-pd.tmp-4242").exists()
+    assert not (out / ".analytic-pd.k3j_9x2q.tmp").exists()

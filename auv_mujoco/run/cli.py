@@ -24,6 +24,7 @@ from auv_mujoco.render.settings import (
     RenderSettings,
 )
 from auv_mujoco.result import FORMATS
+from auv_mujoco.run.plan import NOISE_CONTROLLERS
 
 __all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "check_conflicts",
            "render_settings"]
@@ -117,7 +118,7 @@ def _study_options(p: argparse.ArgumentParser) -> None:
                    help="disturbance seed (default 0)")
     g.add_argument("--noise", type=_number("float", 0.0, strict=False), default=None,
                    metavar="SIGMA", help="disturbance sigma of Eq. 33 [N, N, N m] (default 0.1)")
-    g.add_argument("--noise-run", type=_number("float", 0.0, strict=False), default=10.0,
+    g.add_argument("--noise-run", type=_number("float", 0.0, strict=False), default=None,
                    metavar="SIGMA", help="sigma of the noise run, FSMC and hybrid on the "
                    "analytic engine against sigma = 0 (default 10; 0 = no noise run)")
     g.add_argument("--fluid", type=_names(CONTROLLERS, allow_none=True), default=None,
@@ -200,10 +201,27 @@ def check_conflicts(args: argparse.Namespace) -> None:
     """An AUVError (one line naming both options) for options that contradict each
     other: one would be silently ignored, or would add runs the other excludes."""
     if args.no_video:
+        d = RenderSettings()
         for option, given in (("--video-each", args.video_each),
-                              ("--videos", args.videos is not None)):
+                              ("--videos", args.videos is not None),
+                              ("--width", args.width != d.width),
+                              ("--height", args.height != d.height),
+                              ("--fps", args.fps != d.fps), ("--speed", args.speed != d.speed),
+                              ("--camera", args.camera != d.camera),
+                              ("--render-workers", args.render_workers is not None)):
             if given:
                 raise AUVError(f"{option} conflicts with --no-video (which renders no video)")
+    if args.overwrite and args.out is None:
+        raise AUVError("--overwrite needs --out (a new default directory has no earlier "
+                       "results to replace)")
+    planar_hybrid = args.dof != 6 and "hybrid" in args.controller
+    if args.no_sat and not planar_hybrid:
+        raise AUVError("--no-sat has no effect here: the boundary-layer run is the planar "
+                       "study's hybrid run (--dof 6, or no hybrid in --controller, has none)")
+    if args.noise_run is not None and (args.dof == 6 or not set(args.controller)
+                                       & set(NOISE_CONTROLLERS)):
+        raise AUVError("--noise-run has no effect here: the noise run is the planar study's "
+                       "FSMC and hybrid (--dof 6, or neither in --controller, has none)")
     if args.dof == 3 and args.six_dof_controller is not None:
         raise AUVError("--six-dof-controller conflicts with --dof 3 (which runs no 6-DOF "
                        "study)")

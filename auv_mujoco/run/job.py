@@ -16,7 +16,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.figures import FIGURES, make_figures
 from auv_mujoco.io import write_json
 from auv_mujoco.outputs import (
@@ -110,8 +110,12 @@ def prepare(args: argparse.Namespace) -> Job:
     check_conflicts(args)
     render = None if args.no_video else render_settings(args)
     specs = plan_study(args.controller, args.engine, noise=sim_kwargs["noise_std"],
-                       noise_run=args.noise_run, fluid=args.fluid, sat=not args.no_sat,
+                       noise_run=10.0 if args.noise_run is None else args.noise_run,
+                       fluid=args.fluid, sat=not args.no_sat,
                        dof=args.dof, six_dof=_six_dof_controllers(args))
+    if args.six_dof_format != "none" and not any(in_six_dof_study(s.role) for s in specs):
+        raise AUVError("--six-dof-format has no effect here: this job runs no 6-DOF study "
+                       "(it runs with --dof 6, or with mujoco in --engine)")
     configs = [spec.config(sim_kwargs) for spec in specs]  # each run checked before the first
     check_study_options(sim_kwargs, configs, str(args.config) if args.config is not None
                         else "options")
