@@ -16,6 +16,14 @@ journal file: as soon as its worker's mark is free) and re-queued with the same
 parameters. The driver waits for such trials (and for trials
 other machines are running) until the study has ``trials`` finished ones.
 
+An interrupted worker (Ctrl-C, SIGTERM: in this process or in a worker process) leaves no
+trial running: the signal interrupts only the objective (:mod:`.interrupts`), where
+Optuna's own ``optimize`` ends the trial failed; the worker then re-queues that trial
+once with the same parameters under the claim lock (failed without a reason, it does
+not count; its copy does, so the count never drops below or passes the total), and the
+signal goes on to its usual handler.
+A storage that fails while the study runs is a :class:`~.storage.StorageError`.
+
 Seeding: worker ``i`` samples with the seed ``SeedSequence([seed, n, i])`` where ``n``
 is the number of trials in the study when the round started. With one worker, the same
 seed gives the same trials, run after run; with several, each worker's draws are
@@ -35,9 +43,17 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
+from auv_mujoco.tune.interrupts import TrialInterrupts
 from auv_mujoco.tune.journal import WorkerMark, journal_path, reap_orphans, sync_journal
 from auv_mujoco.tune.spec import TuneSpec
-from auv_mujoco.tune.storage import ClaimLock, finished, may_ask, open_storage
+from auv_mujoco.tune.storage import (
+    ClaimLock,
+    fail_and_requeue,
+    finished,
+    may_ask,
+    open_storage,
+    storage_errors,
+)
 from auv_mujoco.tune.trial import Objective, TrialFailed
 
 __all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]
@@ -99,17 +115,53 @@ def load_or_create(spec: TuneSpec, storage):
 
 def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict:
     """One worker's share of the study (see the module docstring); returns its
-    ``trials`` run, ``sim_s`` inside simulate() and ``wall_s``."""
+    ``trials`` run, ``sim_s`` inside simulate() and ``wall_s``. Interrupted, it ends
+    its trial failed, then hands the signal on (see the module and :mod:`.interrupts`)."""
+    with TrialInterrupts() as interrupts, storage_errors(spec.storage_url):
+        return _work(spec, index, existing, on_trial, interrupts)
+
+
+def _fail_unfinished(study, started: list[int], lock: ClaimLock) -> None:
+    """Interrupted: fail and re-queue the trial left unfinished, if any (a storage that
+    fails meanwhile: it is left for the next run's heartbeat or reaping)."""
+    with contextlib.suppress(Exception):
+        lock.acquire()
+        try:
+            for trial_id in started:
+                fail_and_requeue(study, trial_id)
+            sync_journal(study._storage)
+        finally:
+            lock.release()
+
+
+def _note_asked(study) -> list[int]:
+    """The id of the trial this worker asked for last (the one that can be unfinished:
+    a worker runs one trial at a time), noted as Optuna creates it."""
+    started: list[int] = []
+    ask = study.ask
+
+    def noted_ask(*args, **kwargs):
+        trial = ask(*args, **kwargs)
+        started[:] = [trial._trial_id]
+        return trial
+
+    study.ask = noted_ask
+    return started
+
+
+def _work(spec: TuneSpec, index: int, existing: int, on_trial,
+          interrupts: TrialInterrupts) -> dict:
     import optuna
 
     start = time.perf_counter()
     with quiet_optuna():
-        storage = open_storage(spec.storage_url)
+        storage = open_storage(spec.storage_url, check=False)  # checked by the caller
         study = optuna.load_study(study_name=spec.study_name, storage=storage,
                                   sampler=make_sampler(spec, existing, index))
         lock = ClaimLock.for_storage(spec.storage_url, spec.out)
         journal = journal_path(spec.storage_url)
         mark = WorkerMark(journal) if journal is not None else None
+        started = _note_asked(study)
 
         def begin(trial):
             if mark is not None:
@@ -119,12 +171,17 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
         objective = Objective(spec, on_start=begin)
         ran = [0]
 
+        def interruptible(trial):
+            with interrupts.live():
+                return objective(trial)
+
         def allowed() -> bool:  # with the claim lock held
             reap_orphans(study, spec.storage_url)
             return may_ask(study.get_trials(deepcopy=False), spec.trials)
 
         def gate(study, trial):
             ran[0] += 1
+            interrupts.check()
             if on_trial is not None:
                 on_trial(study)
             lock.acquire()
@@ -134,14 +191,18 @@ def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict
 
         try:
             while True:
+                interrupts.check()
                 lock.acquire()
                 if not allowed():
                     break
                 try:
-                    study.optimize(objective, catch=(TrialFailed,), callbacks=[gate])
+                    study.optimize(interruptible, catch=(TrialFailed,), callbacks=[gate])
                 except optuna.exceptions.UpdateFinishedTrialError:
                     continue  # a slow trial judged stale elsewhere: its copy is queued
                 break
+        except KeyboardInterrupt:
+            _fail_unfinished(study, started, lock)
+            raise
         finally:
             lock.release()
             sync_journal(storage)  # the last trials on disk before the worker returns
@@ -200,7 +261,7 @@ def run_study(spec: TuneSpec, *, progress: bool = False) -> tuple[object, StudyR
     start = time.perf_counter()
     report = StudyRun(spec.workers)
     spec.out.mkdir(parents=True, exist_ok=True)  # the default storage and claim lock
-    with quiet_optuna():
+    with quiet_optuna(), storage_errors(spec.storage_url):
         storage = open_storage(spec.storage_url)
         study = load_or_create(spec, storage)
         primed: set[int] = set()

@@ -8,6 +8,10 @@ study itself changes, and before a worker returns). A journal has no heartbeat: 
 worker holds an ``flock`` on a mark file (:class:`WorkerMark`) listing the trials it
 runs, and :func:`reap_orphans` fails and re-queues a running trial whose worker no
 longer holds its mark (the process died), at once and with the same parameters.
+
+A write that fails (a full disk) is undone before the error goes on: the file is cut
+back to the whole lines it held, so no torn line is left for the next write to follow.
+A line that is not a journal record is an error naming the file and the line.
 """
 
 from __future__ import annotations
@@ -17,15 +21,15 @@ import json
 import os
 import threading
 import time
-import warnings
 from pathlib import Path
 
 from auv_mujoco.errors import ConfigError
 
-__all__ = ["SYNC_S", "LocalJournal", "WorkerMark", "journal_path", "open_journal",
+__all__ = ["JOURNAL_START", "SYNC_S", "LocalJournal", "WorkerMark", "journal_path", "open_journal",
            "reap_orphans", "sync_journal"]
 
 SYNC_S = 0.5  # [s] the most a finished trial waits for its flush to disk
+JOURNAL_START = b'{"op_code":'  # how every record of an Optuna journal begins
 
 
 def journal_path(url: str) -> Path | None:
@@ -50,9 +54,16 @@ def open_journal(url: str, path: Path):
     _register_backend()
     try:
         return JournalStorage(LocalJournal(path))
+    except JournalDamaged as exc:
+        raise ConfigError("--storage", url, f"an intact Optuna journal file ({exc})") \
+            from None
     except (OSError, ValueError) as exc:
         raise ConfigError("--storage", url, f"a readable Optuna journal file "
                           f"({type(exc).__name__}: {exc})") from None
+
+
+class JournalDamaged(ValueError):
+    """A journal line that is not a journal record (the message names file and line)."""
 
 
 class LocalJournal:
@@ -125,11 +136,19 @@ class LocalJournal:
         end = data.rfind(b"\n") + 1  # only whole lines: a writer may be mid-line
         lines = data[:end].splitlines()
         first = self._count
+        logs = []
+        for number, line in enumerate(lines, start=first):
+            try:
+                log = json.loads(line)
+            except ValueError:
+                log = None
+            if not isinstance(log, dict) or "op_code" not in log:
+                raise JournalDamaged(f"{self.path} line {number + 1} is not a journal "
+                                     f"record: {line[:40]!r}")
+            logs.append(log)
         self._count += len(lines)
         self._offset += end
-        for number, line in enumerate(lines, start=first):
-            if number >= log_number_from:
-                yield json.loads(line)
+        yield from logs[max(0, log_number_from - first):]
 
     def append_logs(self, logs: list) -> None:
         import fcntl
@@ -139,9 +158,15 @@ class LocalJournal:
         fd = self._descriptor()
         fcntl.flock(fd, fcntl.LOCK_EX)
         try:
+            size = os.fstat(fd).st_size
             view = memoryview(data)
-            while view:
-                view = view[os.write(fd, view):]
+            try:
+                while view:
+                    view = view[os.write(fd, view):]
+            except BaseException:  # a full disk, or an interrupt between partial writes
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, size)
+                raise
             if any(log.get("op_code") in self._SYNC_OPS for log in logs):
                 os.fsync(fd)
                 self._pending.clear()
@@ -249,26 +274,13 @@ def reap_orphans(study, url: str) -> int:
     journal = journal_path(url)
     if journal is None:
         return 0
-    import optuna
-    from optuna.storages import RetryHeartbeatStaleTrialCallback
     from optuna.trial import TrialState
+
+    from auv_mujoco.tune.storage import fail_and_requeue  # storage imports this module
 
     running = [t for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))]
     if not running:
         return 0
     live = _live_numbers(journal)
-    reaped = 0
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        retry = RetryHeartbeatStaleTrialCallback()
-    for trial in running:
-        if trial.number in live:
-            continue
-        try:
-            if not study._storage.set_trial_state_values(trial._trial_id, TrialState.FAIL):
-                continue
-        except optuna.exceptions.UpdateFinishedTrialError:
-            continue
-        retry(study, study._storage.get_trial(trial._trial_id))
-        reaped += 1
-    return reaped
+    return sum(1 for trial in running
+               if trial.number not in live and fail_and_requeue(study, trial._trial_id))

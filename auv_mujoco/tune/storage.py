@@ -17,6 +17,14 @@
 - :class:`ClaimLock` makes "count, then ask for a trial" one step across the processes
   of one machine (an ``flock`` beside the SQLite or journal file, else in the output
   directory), so the study stops at its total exactly.
+
+A storage file is never written before it is identified (:func:`check_storage_file`): a
+``sqlite:///`` URL must name a SQLite database that is empty or Optuna's and passes
+SQLite's own ``quick_check``; ``journal:PATH`` must name an Optuna journal (JSON lines,
+each ``{"op_code": ...}``). Anything else (the other kind, an unrelated or damaged file)
+is a ConfigError naming ``--storage`` and what the file is, before anything runs. A
+storage that fails while the study runs (a full disk, a damaged file, a lost server)
+is a :class:`StorageError` (:func:`storage_errors`); the trials finished before it stay.
 """
 
 from __future__ import annotations
@@ -27,16 +35,101 @@ import sqlite3
 import warnings
 from pathlib import Path
 
-from auv_mujoco.errors import ConfigError
-from auv_mujoco.tune.journal import journal_path, open_journal
+from auv_mujoco.errors import AUVError, ConfigError
+from auv_mujoco.tune.journal import JOURNAL_START, journal_path, open_journal
 
-__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "counted", "finished",
-           "may_ask", "open_storage", "sqlite_path"]
+__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "StorageError",
+           "check_storage_file", "counted", "fail_and_requeue", "finished", "may_ask",
+           "open_storage", "sqlite_path", "storage_errors"]
 
 HEARTBEAT_S = 1
 GRACE_S = 4
 FAILURE_ATTR = "failure"
 BUSY_TIMEOUT_S = 60.0
+SQLITE_HEADER = b"SQLite format 3\x00"
+OPTUNA_TABLES = ("studies", "trials")  # in every Optuna RDB schema
+
+
+class StorageError(AUVError, RuntimeError):
+    """The study's storage failed while the study ran (a full disk, a damaged file, a
+    lost server): the trials finished before it are kept."""
+
+
+def _reason(exc: BaseException) -> str:
+    """The root cause of a storage failure, on one line."""
+    while exc.__cause__ is not None:
+        exc = exc.__cause__
+    text = " ".join(str(exc).split("\n")[0].split())[:160]
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+@contextlib.contextmanager
+def storage_errors(url: str):
+    """Turn a failure of the storage ``url`` (OSError of a journal file, SQLAlchemy's
+    and Optuna's storage errors) into one :class:`StorageError` naming it."""
+    import optuna
+
+    try:
+        from sqlalchemy.exc import SQLAlchemyError
+    except ImportError:  # pragma: no cover - optuna requires it for RDB storages
+        SQLAlchemyError = OSError  # noqa: N806
+    try:
+        yield
+    except (OSError, SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
+        raise StorageError(f"the storage {url} failed: {_reason(exc)}; the finished trials "
+                           "are kept: fix the cause (e.g. free disk space) and rerun the "
+                           "same command to continue") from None
+
+
+def _describe(head: bytes) -> str:
+    """What a file starting with ``head`` is, in words."""
+    if head.startswith(SQLITE_HEADER):
+        return "a SQLite database"
+    if head.startswith(JOURNAL_START):
+        return "an Optuna journal file"
+    return "neither a SQLite database nor an Optuna journal file"
+
+
+def check_storage_file(url: str, path: Path, kind: str) -> None:
+    """Refuse (ConfigError naming ``--storage``) a file at ``path`` that is not a storage
+    of ``kind`` ("sqlite" or "journal"): an empty or missing file is fine; nothing is
+    written (see the module docstring)."""
+    try:
+        if path.is_dir():
+            raise ConfigError("--storage", url, f"a {kind} file ({path} is a directory)")
+        if not path.exists() or path.stat().st_size == 0:
+            return
+        with open(path, "rb") as f:
+            head = f.read(len(SQLITE_HEADER))
+    except OSError as exc:
+        raise ConfigError("--storage", url, f"a readable {kind} file ({_reason(exc)})") \
+            from None
+    what = _describe(head)
+    if kind == "journal":
+        if what != "an Optuna journal file":
+            hint = f": use sqlite:///{path}" if what == "a SQLite database" else ""
+            raise ConfigError("--storage", url, f"an Optuna journal file ({path} is {what}"
+                              f"{hint})")
+        return
+    if what != "a SQLite database":
+        hint = f": use journal:{path}" if what == "an Optuna journal file" else ""
+        raise ConfigError("--storage", url, f"a SQLite database ({path} is {what}{hint})")
+    try:
+        uri = "file:" + str(path.resolve()) + "?mode=ro"
+        with contextlib.closing(sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_S)) as c:
+            tables = {row[0] for row in c.execute(
+                "SELECT name FROM sqlite_master WHERE type = 'table'")}
+            problems = [row[0] for row in c.execute("PRAGMA quick_check(3)")]
+    except sqlite3.Error as exc:
+        raise ConfigError("--storage", url, f"an intact SQLite database ({path}: "
+                          f"{_reason(exc)})") from None
+    if problems != ["ok"]:
+        raise ConfigError("--storage", url, f"an intact SQLite database ({path} is damaged: "
+                          f"{'; '.join(problems)})")
+    if tables and not all(t in tables for t in OPTUNA_TABLES):
+        raise ConfigError("--storage", url, f"an Optuna study database ({path} is another "
+                          f"program's SQLite database, with tables "
+                          f"{', '.join(sorted(tables)[:5])})")
 
 
 def sqlite_path(url: str) -> Path | None:
@@ -58,13 +151,32 @@ def _sqlite_engine(path: Path) -> dict:
     return {"creator": connect}
 
 
-def open_storage(url: str, *, heartbeat: bool = True):
-    """An ``optuna.storages.RDBStorage`` for ``url`` (see the module docstring)."""
+def _rdb_class():
+    """Optuna's RDBStorage whose heartbeat, written from its own thread, never raises: a
+    heartbeat lost to a failing storage is harmless (the trial's own writes fail and
+    say so), a traceback from that thread is not."""
     import optuna
-    from optuna.storages import RDBStorage, RetryHeartbeatStaleTrialCallback
+    from optuna.storages import RDBStorage
+    from sqlalchemy.exc import SQLAlchemyError
+
+    class QuietHeartbeatStorage(RDBStorage):
+        def record_heartbeat(self, trial_id: int) -> None:
+            with contextlib.suppress(SQLAlchemyError, optuna.exceptions.StorageInternalError):
+                super().record_heartbeat(trial_id)
+
+    return QuietHeartbeatStorage
+
+
+def open_storage(url: str, *, heartbeat: bool = True, check: bool = True):
+    """An ``optuna.storages.RDBStorage`` for ``url`` (see the module docstring);
+    ``check``: identify the storage file first (:func:`check_storage_file`)."""
+    import optuna
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
 
     journal = journal_path(url)
     if journal is not None:
+        if check:
+            check_storage_file(url, journal, "journal")
         return open_journal(url, journal)
     if not isinstance(url, str) or "://" not in url:
         raise ConfigError("--storage", url, "an Optuna RDB URL or a journal file, e.g. "
@@ -76,6 +188,8 @@ def open_storage(url: str, *, heartbeat: bool = True):
         if not path.parent.is_dir():
             raise ConfigError("--storage", url, f"a SQLite file in an existing directory "
                               f"({path.parent} does not exist)")
+        if check:
+            check_storage_file(url, path, "sqlite")
         kwargs["engine_kwargs"] = _sqlite_engine(path)
     try:
         with warnings.catch_warnings():
@@ -83,7 +197,7 @@ def open_storage(url: str, *, heartbeat: bool = True):
             if heartbeat:
                 kwargs.update(heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
                               heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback())
-            return RDBStorage(url, **kwargs)
+            return _rdb_class()(url, **kwargs)
     except ImportError as exc:
         raise ConfigError("--storage", url, f"a URL whose database driver is installed "
                           f"({exc.name or exc})") from None
@@ -91,6 +205,35 @@ def open_storage(url: str, *, heartbeat: bool = True):
         reason = " ".join(str(exc).split("\n")[0].split())[:160]
         raise ConfigError("--storage", url, f"a reachable Optuna RDB URL "
                           f"({type(exc).__name__}: {reason})") from None
+
+
+def fail_and_requeue(study, trial_id: int) -> bool:
+    """Fail the trial ``trial_id`` if it is still running, and re-queue a copy with the
+    same parameters (Optuna's ``RetryHeartbeatStaleTrialCallback``) if it ended failed
+    without a reason and no copy exists yet: what an interrupted or orphaned trial
+    becomes (it does not count toward the total; its copy does, see :func:`counted`).
+    Returns whether a copy was queued."""
+    import optuna
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
+    from optuna.trial import TrialState
+
+    storage = study._storage
+    trial = storage.get_trial(trial_id)
+    if trial.state == TrialState.RUNNING:
+        try:
+            storage.set_trial_state_values(trial_id, TrialState.FAIL)
+        except optuna.exceptions.UpdateFinishedTrialError:
+            pass  # finished meanwhile, elsewhere
+        trial = storage.get_trial(trial_id)
+    if trial.state != TrialState.FAIL or FAILURE_ATTR in trial.user_attrs:
+        return False
+    if any(t.system_attrs.get("retry_history", [None])[-1] == trial.number
+           for t in study.get_trials(deepcopy=False)):
+        return False
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        RetryHeartbeatStaleTrialCallback()(study, trial)
+    return True
 
 
 def _state_names(trial) -> str:
