@@ -222,9 +222,9 @@ def _error(exc: BaseException, status: int) -> int:
 
 def _tune(args) -> int:
     from auv_mujoco.outputs import claim_directory
-    from auv_mujoco.tune.driver import load_or_create, quiet_optuna, run_study
+    from auv_mujoco.tune.driver import load_or_create, quiet_optuna, run_study, stored_study
     from auv_mujoco.tune.report import write_outputs
-    from auv_mujoco.tune.storage import open_storage
+    from auv_mujoco.tune.storage import open_storage, storage_errors
 
     try:
         spec = spec_from_args(args)
@@ -233,19 +233,16 @@ def _tune(args) -> int:
         return _error(exc, 2)
     try:
         try:
-            with quiet_optuna():
-                load_or_create(spec, open_storage(spec.storage_url))
-        except AUVError as exc:
+            with quiet_optuna(), storage_errors(spec.storage_url):
+                if args.report_only:
+                    study = stored_study(spec)
+                else:
+                    load_or_create(spec, open_storage(spec.storage_url))
+        except ConfigError as exc:
             return _error(exc, 2)
         run = None
         if not args.report_only:
             study, run = run_study(spec, progress=not args.no_progress)
-        else:
-            import optuna
-
-            with quiet_optuna():
-                study = optuna.load_study(study_name=spec.study_name,
-                                          storage=open_storage(spec.storage_url))
         with quiet_optuna():
             summary = write_outputs(study, spec)
     except (AUVError, OSError, RuntimeError) as exc:

@@ -52,11 +52,13 @@ from auv_mujoco.tune.storage import (
     finished,
     may_ask,
     open_storage,
+    sqlite_path,
     storage_errors,
 )
 from auv_mujoco.tune.trial import Objective, TrialFailed
 
-__all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker"]
+__all__ = ["StudyRun", "load_or_create", "make_sampler", "run_study", "run_worker",
+           "stored_study"]
 
 POLL_S = 0.5
 
@@ -111,6 +113,25 @@ def load_or_create(spec: TuneSpec, storage):
                               f"made with ({stored.get(key)!r}): rerun with it, or choose "
                               "another --study or --storage")
     return study
+
+
+def stored_study(spec: TuneSpec):
+    """The spec's study as stored (its definition checked as :func:`load_or_create`
+    does); a storage file or a study that does not exist is a ConfigError naming
+    ``--storage`` or ``--study``: nothing is created."""
+    import optuna
+
+    path = sqlite_path(spec.storage_url) or journal_path(spec.storage_url)
+    if path is not None and not path.is_file():
+        raise ConfigError("--storage", spec.storage_url, f"an existing study storage "
+                          f"(--report-only reads one; {path} does not exist)")
+    storage = open_storage(spec.storage_url)
+    names = [s.study_name for s in optuna.get_all_study_summaries(storage,
+                                                                  include_best_trial=False)]
+    if spec.study_name not in names:
+        raise ConfigError("--study", spec.study_name, f"a study in {spec.storage_url} "
+                          f"(it holds {', '.join(map(repr, names)) or 'none'})")
+    return load_or_create(spec, storage)
 
 
 def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict:

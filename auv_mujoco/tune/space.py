@@ -9,21 +9,84 @@ diagonal gains (K_s, K1, K2, K3) are searched as one value used on both axes (x,
 A range may be changed (``K_s=100:5000``, optionally ``:log`` or ``:linear``) and any
 parameter fixed (``mu=1.5``); so may any other :class:`ControllerGains` field
 (``equivalent="paper"``, ``yaw="hold"``...), which is then the same in every trial.
-Every error names the parameter.
+Every error names the parameter. A range's ends and a fixed value must lie in the gain's
+own domain, checked by :class:`ControllerGains`'s validators themselves (``mu`` in
+(0, 2), ``alpha`` > 0...), and a range or a fixed value must change the runs: an option
+with no effect on the family's controller on the tuner's (planar) vehicle under the
+other fixed options (:func:`effective_gains`) is refused.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.laws.options import ATTITUDE_MODES, SWITCHING, YAW_MODES
 from auv_mujoco.validation import check_finite, closest_name
 
-__all__ = ["FAMILIES", "PARAMETERS", "Parameter", "SearchSpace", "gains_from"]
+__all__ = ["DOF", "FAMILIES", "PARAMETERS", "Parameter", "SearchSpace", "effective_gains",
+           "gains_from"]
 
 VECTOR_GAINS = ("K_s", "K1", "K2", "K3")
+DOF = 3  # the tuner's vehicle: planar (x, y, psi)
+_DEFAULT = ControllerGains()
+_GATES = {"yaw": YAW_MODES, "switching": SWITCHING, "attitude": ATTITUDE_MODES}
+
+
+def effective_gains(controller: str, dof: int, options: dict) -> set[str]:
+    """The :class:`ControllerGains` fields that change a run of ``controller`` ("fsmc",
+    "hybrid" or "pd") on the vehicle with ``dof`` degrees of freedom (3: planar, 6)
+    when the options in ``options`` (field -> value; a field not there at its default)
+    are set; any other field is read by no law of that run.
+
+    - every controller: ``yaw`` and ``saturation``; ``yaw_kp``, ``yaw_kd`` with
+      ``yaw="hold"``;
+    - fsmc and hybrid (the sliding mode): ``alpha``, ``mu``, ``K_s``, ``surface``,
+      ``equivalent``, ``switching``, ``memory_window``; ``boundary_layer`` with
+      ``switching="sat"``;
+    - hybrid and pd: ``K1``, ``K2``, ``K3``; hybrid also ``hybrid_sign``;
+    - the 6-DOF vehicle: ``attitude``; with ``attitude="pd"`` the depth, roll and pitch
+      gains ``depth_kp`` ... ``pitch_kd``.
+    """
+    def option(name):
+        return options.get(name, getattr(_DEFAULT, name))
+
+    names = {"yaw", "saturation"}
+    if option("yaw") == "hold":
+        names |= {"yaw_kp", "yaw_kd"}
+    if controller in ("fsmc", "hybrid"):
+        names |= {"alpha", "mu", "K_s", "surface", "equivalent", "switching", "memory_window"}
+        if option("switching") == "sat":
+            names.add("boundary_layer")
+    if controller in ("hybrid", "pd"):
+        names |= {"K1", "K2", "K3"}
+    if controller == "hybrid":
+        names.add("hybrid_sign")
+    if dof == 6:
+        names.add("attitude")
+        if option("attitude") == "pd":
+            names |= {f"{axis}_{k}" for axis in ("depth", "roll", "pitch")
+                      for k in ("kp", "kd")}
+    return names
+
+
+def _no_effect(name: str, family: str, options: dict) -> str:
+    """Why ``name`` has no effect, and what would give it one."""
+    hints = [f"{gate}={value!r}" for gate, values in _GATES.items() for value in values
+             if gate not in ("attitude",) and value != options.get(gate)
+             and name in effective_gains(family, DOF, {**options, gate: value})]
+    if hints:
+        return f"an option with an effect: {name} has none on the {family} controller " \
+               f"unless {' or '.join(hints)} is fixed too"
+    if name in effective_gains(family, 6, {}):
+        return f"an option with an effect: {name} acts on the 6-DOF vehicle only, and the " \
+               "tuner's vehicle is planar"
+    users = [f for f in ("fsmc", "hybrid", "pd") if name in effective_gains(f, DOF, options)]
+    return f"an option with an effect: {name} has none on the {family} controller" + (
+        f" (it acts on {', '.join(users)})" if users else "")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,10 +151,14 @@ def _range(field: str, param: Parameter, value) -> Parameter:
         log = value[2] == "log"
     if not low < high:
         raise ConfigError(field, value, f"a non-empty range LOW < HIGH (got {low:g}:{high:g})")
+    for end, bound in (("LOW", low), ("HIGH", high)):
+        try:  # the gain's own validator says what its domain is
+            gains_from({param.name: bound})
+        except ConfigError as exc:
+            raise ConfigError(field, value, f"LOW and HIGH in the domain of {param.name}: "
+                              f"{exc.expected} (got {end} = {bound:g})") from None
     if log and low <= 0:
         raise ConfigError(field, value, "LOW > 0 on a log scale (or add ':linear')")
-    if not log and low <= 0 and param.name != "mu":
-        raise ConfigError(field, value, "LOW > 0 (every gain is positive)")
     return dataclasses.replace(param, low=low, high=high, log=log)
 
 
@@ -133,6 +200,7 @@ class SearchSpace:
             raise ConfigError(f"{source}fix {bad}", fixed.get(bad, exc.value),
                               exc.expected) from None
         kept = tuple(p for n, p in params.items() if n not in fixed)
+        _check_effect(family, kept, ranges, fixed, source)
         if not kept:
             raise ConfigError(f"{source}fix", sorted(fixed), "at least one parameter left "
                               f"to search (of {', '.join(names)})")
@@ -168,6 +236,21 @@ class SearchSpace:
         lines = [f"{p.name} in {p.text()}" + (f" (paper {p.paper})" if p.paper is not None
                                                else "") for p in self.parameters]
         return lines + [f"{k} = {v!r} (fixed)" for k, v in self.fixed]
+
+
+def _check_effect(family: str, searched, ranges: dict, fixed: dict, source: str) -> None:
+    """Refuse a range or a fixed value of an option with no effect in any trial: the
+    effective fields are those of every combination of the searched choices."""
+    choices = [p for p in searched if p.is_choice]
+    effective: set[str] = set()
+    for combo in itertools.product(*(p.choices for p in choices)):
+        drawn = dict(zip((p.name for p in choices), combo, strict=True))
+        effective |= effective_gains(family, DOF, {**fixed, **drawn})
+    for kind, given in (("range", ranges), ("fix", fixed)):
+        for name, value in given.items():
+            if name not in effective:
+                raise ConfigError(f"{source}{kind} {name}", value,
+                                  _no_effect(name, family, fixed))
 
 
 def _unknown(name: str, names, family: str, what: str | None = None) -> str:

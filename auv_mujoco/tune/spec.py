@@ -7,7 +7,8 @@ Three groups of fields:
   ``reference``, ``perturb``, ``t_from``) repeated over ``seeds`` x ``noise`` and
   combined by ``aggregate`` (``mean`` or ``worst``);
 - how: ``sampler`` (``nsga2``, ``tpe``), ``seed``, ``population``, ``trials`` (the
-  study's total), ``workers``, ``storage`` (an Optuna RDB URL, default the SQLite file
+  study's total), ``workers`` (at most :data:`WORKERS_PER_CPU` per CPU of this
+  machine), ``storage`` (an Optuna RDB URL, default the SQLite file
   ``out/study.db``, or ``journal:PATH``, a local journal file), ``study`` (its name in
   the storage),
   ``out``, ``confirm`` (re-run the best chattering-free hybrid on MuJoCo).
@@ -36,12 +37,18 @@ from auv_mujoco.validation import (
     check_positive,
 )
 
-__all__ = ["DEFINITION", "SAMPLERS", "TuneSpec"]
+__all__ = ["DEFINITION", "SAMPLERS", "WORKERS_PER_CPU", "TuneSpec", "max_workers"]
 
 SAMPLERS = ("nsga2", "tpe")
 DEFINITION = ("family", "ranges", "fixed", "objectives", "engine", "duration", "dt",
               "reference", "perturb", "t_from", "seeds", "noise", "aggregate")
 MAX_SCENARIOS = 1000
+WORKERS_PER_CPU = 4  # more worker processes than this only share the same CPUs
+
+
+def max_workers() -> int:
+    """The most worker processes a study may start on this machine."""
+    return WORKERS_PER_CPU * (os.cpu_count() or 1)
 
 
 def _pairs(field: str, value) -> tuple:
@@ -117,6 +124,9 @@ class TuneSpec:
         for name in ("seed", "population", "trials", "workers"):
             minimum = {"seed": 0, "population": 2, "trials": 1, "workers": 0}[name]
             set_(self, name, check_int(name, getattr(self, name), minimum=minimum))
+        if self.workers > max_workers():
+            raise ConfigError("workers", self.workers, f"at most {max_workers()} "
+                              f"({WORKERS_PER_CPU} per CPU of this machine)")
         Scenario(duration=self.duration, dt=self.dt, reference=self.reference,
                  plant_perturbation=self.perturb)  # each value checked, named
         set_(self, "duration", float(self.duration))

@@ -1,15 +1,17 @@
 """One trial: draw gains, simulate every scenario, return the objectives.
 
 :class:`Objective` is what each worker hands to ``study.optimize``. A trial whose run
-diverges or fails in any other way (a gain the controller refuses...) is *failed with a
-reason*: the reason is stored as the trial's ``failure`` attribute and the trial ends in
-Optuna's FAIL state; the study goes on. A complete trial stores the objectives' own
-values (``objectives``: m, N, N), the gains it ran (``gains``) and the seconds spent
-inside ``simulate`` (``sim_s``) as attributes; its study values are their ``log10``.
+diverges or fails in any other way (a gain the controller refuses, an objective that is
+not a finite number...) is *failed with a reason*: the reason is stored as the trial's
+``failure`` attribute and the trial ends in Optuna's FAIL state; the study goes on. A
+complete trial stores the objectives' own values (``objectives``: m, N, N), the gains it
+ran (``gains``) and the seconds spent inside ``simulate`` (``sim_s``) as attributes; its
+study values are their ``log10``.
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 from auv_mujoco.errors import AUVError, DivergenceError
@@ -44,6 +46,15 @@ def evaluate(spec: TuneSpec, values: dict, *, engine: str | None = None,
     return aggregate(per, spec.aggregate), sim_s
 
 
+def _check_finite(objectives: dict) -> None:
+    """A NaN or infinite objective is a measured failure (Optuna would fail the trial
+    without a reason, and the study would redraw it forever)."""
+    bad = {k: v for k, v in objectives.items() if not math.isfinite(v)}
+    if bad:
+        raise ArithmeticError("non-finite objective " + ", ".join(f"{k}={v!r}"
+                                                                  for k, v in bad.items()))
+
+
 def failure_reason(exc: BaseException) -> str:
     if isinstance(exc, DivergenceError):
         return "diverged: " + str(exc)
@@ -67,6 +78,7 @@ class Objective:
         values = self.space.suggest(trial)
         try:
             objectives, sim_s = evaluate(self.spec, values)
+            _check_finite(objectives)
         except (AUVError, ArithmeticError, ValueError) as exc:
             trial.set_user_attr(FAILURE_ATTR, failure_reason(exc))
             raise TrialFailed(failure_reason(exc)) from None
