@@ -73,12 +73,20 @@ def storage_errors(url: str):
         from sqlalchemy.exc import SQLAlchemyError
     except ImportError:  # pragma: no cover - optuna requires it for RDB storages
         SQLAlchemyError = OSError  # noqa: N806
+    kinds = (OSError, SQLAlchemyError, optuna.exceptions.StorageInternalError)
     try:
         yield
-    except (OSError, SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
-        raise StorageError(f"the storage {url} failed: {_reason(exc)}; the finished trials "
-                           "are kept: fix the cause (e.g. free disk space) and rerun the "
-                           "same command to continue") from None
+    except (*kinds, AssertionError) as exc:
+        # Optuna's optimize, whose tell of a trial failed, fails its own assertion: the
+        # storage's error is its context
+        cause = exc
+        while cause is not None and not isinstance(cause, kinds):
+            cause = cause.__cause__ or cause.__context__
+        if cause is None:
+            raise
+        raise StorageError(f"the storage {url} failed: {_reason(cause)}; the finished "
+                           "trials are kept: fix the cause (e.g. free disk space) and rerun "
+                           "the same command to continue") from None
 
 
 def _describe(head: bytes) -> str:
