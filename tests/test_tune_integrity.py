@@ -30,7 +30,6 @@ from auv_mujoco.tune import storage as storage_module
 from auv_mujoco.tune import trial as trial_module
 from auv_mujoco.tune.cli import main
 from auv_mujoco.tune.journal import LocalJournal
-from auv_mujoco.tune.space import effective_gains
 from auv_mujoco.tune.storage import finished, open_storage
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -183,9 +182,11 @@ def test_a_failed_journal_write_is_undone_and_a_torn_last_line_loses_nothing(tmp
 FULL_DISK = STAND_IN + '''
 import contextlib, io, json, resource, signal, sys
 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails with EFBIG
+import optuna.storages._rdb.storage as rdb
 import auv_mujoco.tune.trial
 auv_mujoco.tune.trial.evaluate = stand_in
-from auv_mujoco.tune.cli import main
+rdb.random = type("NoPause", (), {"random": staticmethod(lambda: 0.0)})  # Optuna retries
+from auv_mujoco.tune.cli import main  # a failed trial creation 5 times, up to 2 s apart
 out = {}
 for url, path, room, args in json.loads(sys.argv[1]):
     err = io.StringIO()
@@ -368,6 +369,8 @@ def test_a_search_space_out_of_domain_or_without_effect_is_refused(tmp_path, cap
 
 
 def test_effective_gains_are_exactly_the_options_a_run_reads():
+    from auv_mujoco.tune.space import effective_gains
+
     planar = {c: effective_gains(c, 3, {}) for c in ("fsmc", "hybrid", "pd")}
     assert planar["pd"] == {"yaw", "saturation", "K1", "K2", "K3"}
     assert planar["hybrid"] == planar["fsmc"] | {"K1", "K2", "K3", "hybrid_sign"}
