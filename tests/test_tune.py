@@ -313,8 +313,14 @@ def test_journal_flushes_finished_trials_in_the_background(tmp_path, monkeypatch
 
     calls = []
     real = os.fsync
-    monkeypatch.setattr(journal_module.os, "fsync", lambda fd: (
-        calls.append(threading.current_thread().name), real(fd)))
+    path = tmp_path / "s.journal"
+
+    def fsync(fd):  # this journal's flushes only (an earlier test's flusher may still run)
+        if os.path.samefile(f"/proc/self/fd/{fd}", path):
+            calls.append(threading.current_thread().name)
+        real(fd)
+
+    monkeypatch.setattr(journal_module.os, "fsync", fsync)
     monkeypatch.setattr(journal_module, "SYNC_S", 0.05)
     journal = LocalJournal(tmp_path / "s.journal")
     journal.append_logs([{"op_code": 0, "study_name": "s"}])  # the study: flushed at once
