@@ -19,11 +19,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import optuna
 import pytest
 
 from auv_mujoco.controllers import ControllerGains
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.tune import TuneSpec, tune
 from auv_mujoco.tune import journal as journal_module
 from auv_mujoco.tune import storage as storage_module
@@ -380,7 +380,8 @@ def test_effective_gains_are_exactly_the_options_a_run_reads():
     assert six - planar["pd"] == {"attitude", "depth_kp", "depth_kd", "roll_kp", "roll_kd",
                                   "pitch_kp", "pitch_kd"}
     assert effective_gains("pd", 6, {"attitude": "restoring"}) - planar["pd"] == {"attitude"}
-    # each field said to have no effect leaves a run unchanged, bit for bit
+    # each field said to have no effect is refused by simulate() too (that the table's
+    # verdicts are the physics' is tests/test_option_table.py's)
     from auv_mujoco.simulate import simulate
 
     other = {"mu": 0.7, "surface": "caputo", "equivalent": "paper", "hybrid_sign": "paper",
@@ -388,7 +389,6 @@ def test_effective_gains_are_exactly_the_options_a_run_reads():
              "memory_window": 3, "attitude": "restoring"}
     base = ControllerGains()
     for controller in ("fsmc", "hybrid", "pd"):
-        reference = simulate(controller, gains=base, duration=0.02, seed=1, compiled=False)
         for name in ControllerGains.field_names():
             if name in planar[controller]:
                 continue
@@ -396,11 +396,9 @@ def test_effective_gains_are_exactly_the_options_a_run_reads():
             if value is None:
                 old = getattr(base, name)
                 value = tuple(2 * v for v in old) if isinstance(old, tuple) else 2 * old
-            changed = simulate(controller, gains=base.replace(**{name: value}),
-                               duration=0.02, seed=1, compiled=False)
-            for field in ("eta", "tau"):
-                assert np.array_equal(getattr(changed, field), getattr(reference, field)), \
-                    (controller, name)
+            with pytest.raises(ConfigError, match=rf"^{name}=.*so it would have no effect$"):
+                simulate(controller, gains=base.replace(**{name: value}), duration=0.02,
+                         seed=1, compiled=False)
 
 
 # -- 5. other ways to be silently wrong --------------------------------------------------

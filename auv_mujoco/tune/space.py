@@ -37,40 +37,20 @@ _GATES = {"yaw": YAW_MODES, "switching": SWITCHING, "attitude": ATTITUDE_MODES}
 
 
 def effective_gains(controller: str, dof: int, options: dict) -> set[str]:
-    """The :class:`ControllerGains` fields that change a run of ``controller`` ("fsmc",
-    "hybrid" or "pd") on the vehicle with ``dof`` degrees of freedom (3: planar, 6)
-    when the options in ``options`` (field -> value; a field not there at its default)
-    are set; any other field is read by no law of that run.
+    """The :class:`ControllerGains` fields that change a run of ``controller`` on the
+    vehicle with ``dof`` degrees of freedom (3: planar, 6: free) when the modes in
+    ``options`` (``yaw``, ``switching``, ``attitude``; one not there at its default) are
+    set: those the option table (:mod:`auv_mujoco.vehicles.options`) says act. Any
+    other field is read by no law of that run."""
+    from auv_mujoco.vehicles import vehicle_of_dof
+    from auv_mujoco.vehicles.options import inactive_options
 
-    - every controller: ``yaw`` and ``saturation``; ``yaw_kp``, ``yaw_kd`` with
-      ``yaw="hold"``;
-    - fsmc and hybrid (the sliding mode): ``alpha``, ``mu``, ``K_s``, ``surface``,
-      ``equivalent``, ``switching``, ``memory_window``; ``boundary_layer`` with
-      ``switching="sat"``;
-    - hybrid and pd: ``K1``, ``K2``, ``K3``; hybrid also ``hybrid_sign``;
-    - the 6-DOF vehicle: ``attitude``; with ``attitude="pd"`` the depth, roll and pitch
-      gains ``depth_kp`` ... ``pitch_kd``.
-    """
-    def option(name):
-        return options.get(name, getattr(_DEFAULT, name))
-
-    names = {"yaw", "saturation"}
-    if option("yaw") == "hold":
-        names |= {"yaw_kp", "yaw_kd"}
-    if controller in ("fsmc", "hybrid"):
-        names |= {"alpha", "mu", "K_s", "surface", "equivalent", "switching", "memory_window"}
-        if option("switching") == "sat":
-            names.add("boundary_layer")
-    if controller in ("hybrid", "pd"):
-        names |= {"K1", "K2", "K3"}
-    if controller == "hybrid":
-        names.add("hybrid_sign")
-    if dof == 6:
-        names.add("attitude")
-        if option("attitude") == "pd":
-            names |= {f"{axis}_{k}" for axis in ("depth", "roll", "pitch")
-                      for k in ("kp", "kd")}
-    return names
+    gains = _DEFAULT.replace(**{g: options[g] for g in _GATES if g in options})
+    vehicle = vehicle_of_dof(dof)
+    return {name for name in ControllerGains.field_names()
+            if not inactive_options(vehicle=vehicle, engine="analytic", controller=controller,
+                                    gains=gains,
+                                    gain_overrides={name: getattr(_DEFAULT, name)})}
 
 
 def _no_effect(name: str, family: str, options: dict) -> str:
