@@ -38,7 +38,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import check_workers
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import parse_seeds
-from auv_mujoco.validation import MAX_NESTING, check_int, check_nesting, check_path
+from auv_mujoco.validation import MAX_NESTING, check_nesting, check_path
 
 __all__ = ["EXECUTION_KEYS", "load_sweep_file", "sweep_from_dict"]
 
