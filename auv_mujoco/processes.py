@@ -3,8 +3,8 @@
 - :func:`process_pool` is every local pool of the package (simulation runs, sweeps,
   rendering), of at most :data:`MAX_WORKERS` processes: *spawned* interpreters (safe
   beside threads, the same on every platform) whose initializer makes each worker end
-  soon after its parent does. A watchdog thread notices the parent is gone (``os.getppid()`` changes when a process is re-parented)
-  and ends the worker; SIGTERM and SIGINT end it too. Before it exits, a worker removes
+  soon after its parent does. A watchdog thread notices the parent is gone
+  (``os.getppid()`` changes when a process is re-parented) and ends the worker; SIGTERM and SIGINT end it too. Before it exits, a worker removes
   the partial files it was writing (every :mod:`auv_mujoco.io` temporary, file or folder)
   and any file registered with :func:`remove_on_exit`, so a killed job leaves nothing
   half-written.

@@ -118,8 +118,11 @@ def _drive(cli: str, argv: list[str], *, point: str = "none", signame: str = "no
     while _group(proc.pid) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not _group(proc.pid), "processes of the job outlived it"
-    decode = (lambda b: b.decode() if b is not None else "")
-    return proc.returncode, decode(out), decode(err)
+    return proc.returncode, _decode(out), _decode(err)
+
+
+def _decode(data: bytes | None) -> str:
+    return data.decode() if data is not None else ""
 
 
 def _one_line(err: str) -> str:
