@@ -4,10 +4,10 @@
   rendering), of at most :data:`MAX_WORKERS` processes: *spawned* interpreters (safe
   beside threads, the same on every platform) whose initializer makes each worker end
   soon after its parent does. A watchdog thread notices the parent is gone
-  (``os.getppid()`` changes when a process is re-parented) and ends the worker; SIGTERM and SIGINT end it too. Before it exits, a worker removes
-  the partial files it was writing (every :mod:`auv_mujoco.io` temporary, file or folder)
-  and any file registered with :func:`remove_on_exit`, so a killed job leaves nothing
-  half-written.
+  (``os.getppid()`` changes when a process is re-parented) and ends the worker; SIGTERM
+  and SIGINT end it too. Before it exits, a worker removes the partial files it was
+  writing (every :mod:`auv_mujoco.io` temporary, file or folder) and any file registered
+  with :func:`remove_on_exit`, so a killed job leaves nothing half-written.
 - ``process_pool(n, main_module=False)`` starts workers that do not re-import the parent's
   ``__main__``: spawn otherwise runs a plain script again in every worker (all of it,
   unless guarded by ``if __name__ == "__main__":``), and a script that starts a pool at
