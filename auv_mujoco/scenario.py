@@ -26,7 +26,7 @@ MAX_THRUST_OFFSET = 1.0  # [m] per component: the hull is 1.5 m long, 0.5 m acro
 
 MAX_STEPS = 50_000_000
 MIN_DT = 1e-6  # [s]: a microsecond step is far below any vehicle's time scale
-MAX_NOISE_STD = 1e6  # [N]: a thousand times the controller's largest force
+MAX_NOISE_STD = 1e15  # [N]: far past any force (a run diverges at once), far from overflow
 # duration / dt may miss a whole number by float rounding (100 / 0.001 = 100000.00000000001);
 # a run is a whole number of steps, so anything farther off than this is refused.
 STEP_TOLERANCE = 1e-9

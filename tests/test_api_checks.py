@@ -53,12 +53,12 @@ def test_a_callable_controller_returning_no_tau_is_a_config_error(returned, mess
 
 def test_numpy_numbers_and_arrays_are_accepted():
     plain = simulate("hybrid", duration=0.05, dt=0.01, seed=3, noise_std=0.5,
-                     eta0=(0.1, 0.0, 0.0), K_s=(500.0, 500.0), memory_window=10,
+                     eta0=(0.1, 0.0, 0.0), K_s=(500.0, 500.0), memory_window=4,
                      params=AUVParams(mass=190.0))
     numpy = simulate("hybrid", duration=np.float64(0.05), dt=np.float64(0.01),
                      seed=np.int64(3), noise_std=np.float32(0.5),
                      eta0=np.array([0.1, 0.0, 0.0]), K_s=np.array([500.0, 500.0]),
-                     memory_window=np.int32(10), params=AUVParams(mass=np.int64(190)))
+                     memory_window=np.int32(4), params=AUVParams(mass=np.int64(190)))
     np.testing.assert_allclose(numpy.eta, plain.eta, rtol=1e-6, atol=1e-9)
     assert numpy.metadata["seed"] == 3 and type(numpy.metadata["seed"]) is int
 

@@ -387,7 +387,7 @@ def test_gain_modes_name_real_modes():
     ({"dt": 1e-300, "duration": 1e-299}, "Scenario.dt=1e-300 is invalid: expected a step in "
                                          "[1e-06, 1] s"),
     ({"noise_std": 1e308}, "Scenario.noise_std=1e+308 is invalid: expected a disturbance "
-                           "sigma in [0, 1e+06] N"),
+                           "sigma in [0, 1e+15] N"),
     ({"memory_window": 6}, "memory_window=6 is invalid: expected an option that acts on this "
                            "run: a window of 6 samples spans the whole run (6 samples): the "
                            "same run as full memory (memory_window=None), so it would have "

@@ -128,7 +128,9 @@ def test_metrics_take_the_window_by_time():
     assert m["rms_e_x"] == pytest.approx(np.sqrt(np.mean(late**2)))
     assert m["tv_tau_Y"] == pytest.approx(1.0)  # monotone: (5 - 2) / (5 - 2)
     assert m["tv_tau_N"] == pytest.approx((25 - 4) / 3)
-    assert compute_metrics(t, eta, eta_d, tau, t_from=99.0)["e_x_min"] == 0.0  # whole run
+    with pytest.raises(ConfigError, match=r"^t_from=99\.0 is invalid: expected a start of the "
+                                          r"metrics window in \[0, 5\) s \(inside the run\)$"):
+        compute_metrics(t, eta, eta_d, tau, t_from=99.0)  # never the whole run instead
 
 
 def test_metrics_window(short_run):
@@ -274,6 +276,11 @@ def test_planar_views():
 @pytest.mark.parametrize("t_from", [0.0, 0.7, 99.0])
 def test_metrics_are_the_planar_metrics(t_from):
     r3 = synthetic(3)
+    if t_from >= r3.t[-1]:  # outside the run: refused by both, never the whole run
+        for r in (r3, synthetic(6)):
+            with pytest.raises(ConfigError, match=r"^t_from=99\.0 is invalid"):
+                r.metrics(t_from)
+        return
     expected = compute_metrics(r3.t, r3.eta, r3.eta_d, r3.tau, t_from=t_from)
     expected["wall_s"] = 1.5
     assert r3.metrics(t_from) == expected  # bit for bit, nothing added

@@ -16,8 +16,9 @@ from auv_mujoco.run import execute as execute_module
 from auv_mujoco.run import main
 
 ROOT = Path(__file__).resolve().parents[1]
-SMALL = ["--duration", "1", "--workers", "1", "--quiet", "--width", "64", "--height", "64",
-         "--fps", "4", "--speed", "1", "--render-workers", "1"]
+SMALL = ["--duration", "1", "--workers", "1", "--quiet"]
+VIDEO = ["--width", "64", "--height", "64", "--fps", "4", "--speed", "1",
+         "--render-workers", "1"]  # with --no-video they would have no effect: refused
 
 
 def _has_gl() -> bool:
@@ -38,7 +39,7 @@ def job(tmp_path_factory):
     base = tmp_path_factory.mktemp("job")
     cwd, out = base / "cwd", base / "out"
     cwd.mkdir()
-    video = [] if _has_gl() else ["--no-video"]
+    video = VIDEO if _has_gl() else ["--no-video"]
     old = os.getcwd()
     os.chdir(cwd)
     try:

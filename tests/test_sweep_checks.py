@@ -64,7 +64,7 @@ TOML_CASES = [
     ("gains = [1, 2]", "sweep.gains=[1, 2] is invalid: expected a table {name = value, ...}"),
     ("out = 5", "{f}[sweep].out=5 is invalid: expected a file path (a string)"),
     ("workers = 'a'", "{f}[sweep].workers='a' is invalid: expected an integer"),
-    ("workers = -1", "{f}[sweep].workers=-1 is invalid: expected an integer >= 0"),
+    ("workers = -1", "{f}[sweep].workers=-1 is invalid: expected an integer from 0 to 256"),
     ("dask = 5", "{f}[sweep].dask=5 is invalid: expected a scheduler address, e.g. "
                  "'tcp://127.0.0.1:8786'"),
     ("random = 5", "sweep.random=5 is invalid: expected a table {draws, seed, noise, "

@@ -15,6 +15,7 @@ from pathlib import Path
 import optuna
 import pytest
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.tune import FAMILIES, PARAMETERS, TuneSpec, tune
 from auv_mujoco.tune.cli import main
 from auv_mujoco.tune.journal import LocalJournal, WorkerMark, reap_orphans
@@ -299,11 +300,14 @@ def test_objectives_are_bit_for_bit_those_of_the_reference_metrics():
     checked = 0
     for result in runs:
         end = float(result.t[-1])
-        for t_from in (0.0, 5.0, 0.5 * end, end, end + 1.0):
+        for t_from in (0.0, min(5.0, 0.5 * end), 0.5 * end, 0.9 * end):
             fast, reference = measure(result, t_from), reference_measure(result, t_from)
             assert fast == reference, (result.t.shape, t_from)  # ==: bit for bit
             checked += 1
-    assert checked == 5 * len(runs)
+        for t_from in (end, end + 1.0):  # a window outside the run is refused
+            with pytest.raises(ConfigError, match=r"^t_from="):
+                reference_measure(result, t_from)
+    assert checked == 4 * len(runs)
 
 
 def test_journal_flushes_finished_trials_in_the_background(tmp_path, monkeypatch):

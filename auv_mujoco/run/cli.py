@@ -214,12 +214,8 @@ def check_conflicts(args: argparse.Namespace) -> None:
     if args.overwrite and args.out is None:
         raise AUVError("--overwrite needs --out (a new default directory has no earlier "
                        "results to replace)")
-    planar_hybrid = args.dof != 6 and "hybrid" in args.controller
-    if args.no_sat and not planar_hybrid:
-        raise AUVError("--no-sat has no effect here: the boundary-layer run is the planar "
-                       "study's hybrid run (--dof 6, or no hybrid in --controller, has none)")
-    if args.noise_run is not None and (args.dof == 6 or not set(args.controller)
-                                       & set(NOISE_CONTROLLERS)):
+    # --no-sat and --noise-run 0 only ask not to run something: always satisfied.
+    if args.noise_run and (args.dof == 6 or not set(args.controller) & set(NOISE_CONTROLLERS)):
         raise AUVError("--noise-run has no effect here: the noise run is the planar study's "
                        "FSMC and hybrid (--dof 6, or neither in --controller, has none)")
     if args.dof == 3 and args.six_dof_controller is not None:
