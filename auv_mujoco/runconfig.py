@@ -37,8 +37,8 @@ from auv_mujoco.validation import (
 )
 from auv_mujoco.versions import config_hash
 
-__all__ = ["CALLABLE_PREFIX", "SCHEMA", "RunConfig", "RunParts", "freeze", "given_options",
-           "pairs", "resolve", "split_options"]
+__all__ = ["CALLABLE_PREFIX", "SCHEMA", "RunConfig", "RunParts", "checked_pairs", "freeze",
+           "given_options", "inactive_of", "pairs", "resolve", "split_options"]
 
 SCHEMA = 1  # bump when the meaning of a stored record changes: it enters every key
 
@@ -108,7 +108,7 @@ class RunConfig:
             raise ConfigError(f"RunConfig.{name}", fields[name], "a RunConfig field")
         scenario, gains = probe._normalise()
         data = {f.name: getattr(probe, f.name) for f in dataclasses.fields(cls)}
-        for found in _inactive(cls, data, scenario, gains):
+        for found in inactive_of(cls, data, scenario, gains):
             _drop(data, found.field)
         return cls(**data)
 
@@ -133,7 +133,7 @@ class RunConfig:
             set_(self, name, check_finite(p + name, getattr(self, name)))
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
         for name in _PAIR_FIELDS:
-            set_(self, name, _checked_pairs(p + name, getattr(self, name)))
+            set_(self, name, checked_pairs(p + name, getattr(self, name)))
         scenario, params, gains, engine_options = self.parts()
         set_(self, "duration", scenario.duration)
         set_(self, "dt", scenario.dt)
@@ -279,20 +279,23 @@ def _controllers() -> tuple[str, ...]:
     return tuple(CONTROLLERS)
 
 
-def _checked_pairs(field: str, value) -> tuple[tuple[str, object], ...]:
-    """A mapping or ``((name, value), ...)`` pairs with string names, as sorted frozen
-    pairs; else a ConfigError naming ``field``."""
+def checked_pairs(field: str, value, *, expected: str = "a mapping {name: value}",
+                  keys: str = "string names") -> tuple[tuple[str, object], ...]:
+    """A mapping or ``((name, value), ...)`` pairs with string names, each once, as
+    sorted frozen pairs; else a ConfigError naming ``field`` (``expected``: what a
+    value should have been; ``keys``: what its names should have been)."""
     if isinstance(value, dict):
         items = list(value.items())
     elif isinstance(value, (list, tuple)) and all(
             isinstance(p, (list, tuple)) and len(p) == 2 for p in value):
         items = [tuple(p) for p in value]
     else:
-        raise ConfigError(field, shown(value), "a mapping {name: value}")
-    for key, _ in items:
+        raise ConfigError(field, shown(value), expected)
+    names = [k for k, _ in items]
+    for key in names:
         if not isinstance(key, str):
-            raise ConfigError(field, shown(key), "string names")
-    if len({k for k, _ in items}) != len(items):
+            raise ConfigError(field, shown(key), keys)
+    if len(set(names)) != len(names):
         raise ConfigError(field, shown(value), "each name once")
     check_nesting(field, value)
     return pairs(items)
@@ -330,7 +333,7 @@ def _canonical(scenario, params, gains, engine_options: dict) -> dict:
     }
 
 
-def _inactive(cls, fields: dict, scenario, gains):
+def inactive_of(cls, fields: dict, scenario, gains) -> list:
     """The options of a run (its RunConfig fields) that have no effect on it."""
     from auv_mujoco.vehicles import vehicle_of_dof
     from auv_mujoco.vehicles.options import inactive_options
@@ -360,7 +363,7 @@ def _drop(fields: dict, name: str) -> None:
 
 
 def _check_active(config: RunConfig, scenario, gains) -> None:
-    found = _inactive(type(config), {f.name: getattr(config, f.name)
+    found = inactive_of(type(config), {f.name: getattr(config, f.name)
                                      for f in dataclasses.fields(config)}, scenario, gains)
     if found:
         raise found[0].error()

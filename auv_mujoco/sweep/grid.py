@@ -29,7 +29,7 @@ from auv_mujoco.controllers import CONTROLLERS, ControllerGains
 from auv_mujoco.engines import ENGINES, make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
-from auv_mujoco.runconfig import RunConfig, _inactive, freeze, pairs
+from auv_mujoco.runconfig import RunConfig, checked_pairs, freeze, inactive_of
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.sweep.draws import RandomDraws
 from auv_mujoco.validation import (
@@ -86,20 +86,8 @@ def _nonempty(field: str, values) -> tuple:
 def table(field: str, value) -> tuple[tuple[str, object], ...]:
     """A table ``{name: value}`` (or ``(name, value)`` pairs) as sorted, frozen pairs;
     anything else is a ConfigError naming ``field``."""
-    if isinstance(value, dict):
-        items = list(value.items())
-    elif isinstance(value, (list, tuple)) and all(
-            isinstance(p, (list, tuple)) and len(p) == 2 for p in value):
-        items = [tuple(p) for p in value]
-    else:
-        raise ConfigError(field, value, "a table {name = value, ...}")
-    names = [k for k, _ in items]
-    for name in names:
-        if not isinstance(name, str):
-            raise ConfigError(field, name, "a table whose keys are names (strings)")
-    if len(set(names)) != len(names):
-        raise ConfigError(field, value, "each name once")
-    return pairs(items)
+    return checked_pairs(field, value, expected="a table {name = value, ...}",
+                         keys="a table whose keys are names (strings)")
 
 
 def _is_default(field: str, name: str, value) -> bool:
@@ -327,7 +315,7 @@ class SweepSpec:
             fields = {f.name: getattr(probe, f.name) for f in dataclasses.fields(probe)}
             fields[field] = ((name, value),)
             scenario, _, gains, _ = probe.parts()
-            why = next((f.why for f in _inactive(RunConfig, fields, scenario, gains)),
+            why = next((f.why for f in inactive_of(RunConfig, fields, scenario, gains)),
                        "it has no effect on any run")
             raise ConfigError(f"{prefix}.{name}", value,
                               f"an option that acts on at least one run of the sweep ({why})")
