@@ -29,7 +29,8 @@ EXCITED = {3: {"eta0": (0.0, 0.0, 0.4), "nu0": (0.0, 0.0, -0.1)},
            6: {"eta0": (0.0, 0.0, 0.1, 0.1, 0.05, 0.4),
                "nu0": (0.0, 0.0, 0.02, 0.03, -0.02, -0.1)}}
 SHORT = {"duration": 0.2, "dt": 0.01, "noise_std": 1.0}
-MODES = [{}, {"switching": "sat", "yaw": "hold"}, {"attitude": "restoring"}]
+# Each gate both ways: the defaults (sign, yaw free, attitude PD), then the others.
+MODES = [{}, {"switching": "sat", "yaw": "hold", "attitude": "restoring"}]
 
 
 def _changed(name: str, value):
