@@ -47,8 +47,11 @@ def check_state(scenario: Scenario, n: int, t: float, eta, nu) -> None:
 def check_tau(n: int, t: float, tau, dof: int = 3) -> np.ndarray:
     """``tau`` as a float vector of shape (dof,), checked (step ``n`` at time ``t`` [s])."""
     try:
-        tau = np.asarray(tau, dtype=float)
-    except (TypeError, ValueError):
+        raw = np.asarray(tau)
+        if raw.dtype.kind not in "iuf":  # no complex, bool, string or object: never coerced
+            raise ValueError(raw.dtype)
+        tau = raw.astype(float)
+    except (TypeError, ValueError, OverflowError):
         raise ConfigError("controller", f"returned {short_repr(tau, 60)}",
                           f"tau of {dof} real numbers, shape ({dof},)") from None
     if tau.shape != (dof,):

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from pathlib import Path
 from typing import NamedTuple
 
 from auv_mujoco.controllers import ControllerGains
@@ -130,7 +131,7 @@ class RunConfig:
             raise ConfigError(p + "engine", self.engine,
                               "one of " + ", ".join(map(repr, ENGINES)))
         for name in ("duration", "dt", "noise_std", "t_from"):
-            set_(self, name, check_finite(p + name, getattr(self, name)))
+            set_(self, name, check_finite(p + name, getattr(self, name)) + 0.0)
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
         for name in _PAIR_FIELDS:
             set_(self, name, checked_pairs(p + name, getattr(self, name)))
@@ -142,7 +143,7 @@ class RunConfig:
             raise ConfigError(p + "t_from", self.t_from,
                               f"a start of the metrics window in [0, {scenario.duration:g}) s "
                               "(inside the run)")
-        canonical = _canonical(scenario, params, gains, engine_options)
+        canonical = _canonical(scenario, params, gains, engine_options, self.engine)
         for name, value in canonical.items():
             set_(self, name, value)
         return scenario, gains
@@ -171,11 +172,17 @@ class RunConfig:
         except ConfigError as exc:
             raise _renamed(exc, "Scenario.", p) from None
         options = dict(self.engine_options)
-        allowed = ENGINES.lookup(self.engine).options
+        engine = ENGINES.lookup(self.engine)
         for key, value in options.items():
-            if key not in allowed:
+            if key not in engine.options:
                 raise ConfigError(f"{p}engine_options.{key}", value,
-                                  _unknown_option(key, self.engine, (), allowed))
+                                  _unknown_option(key, self.engine, (), engine.options))
+        if options and hasattr(engine, "check_options"):
+            try:
+                engine.check_options(options)
+            except ConfigError as exc:
+                raise ConfigError(f"{p}engine_options.{exc.field}", exc.value,
+                                  exc.expected) from None
         return RunParts(scenario, vehicle, gains, options)
 
     def to_dict(self) -> dict:
@@ -244,7 +251,7 @@ class RunConfig:
         ``drop_inactive`` as in :meth:`from_options`."""
         fields = {"controller": controller, "engine": engine, "duration": scenario.duration,
                   "dt": scenario.dt, "seed": scenario.seed, "noise_std": scenario.noise_std,
-                  **_canonical(scenario, params, gains, dict(engine_options or {})),
+                  **_canonical(scenario, params, gains, dict(engine_options or {}), engine),
                   "t_from": t_from}
         return cls.active(**fields) if drop_inactive else cls(**fields)
 
@@ -270,7 +277,8 @@ def given_options(kwargs: dict, engine: str = "analytic") -> dict:
     ``{"seed": int, "perturbation"|"vehicle"|"gains"|"scenario"|"engine_options":
     pairs}``."""
     scenario, params, gains, engine_options = resolve(engine, **kwargs)
-    return {"seed": scenario.seed, **_canonical(scenario, params, gains, engine_options)}
+    return {"seed": scenario.seed,
+            **_canonical(scenario, params, gains, engine_options, engine)}
 
 
 def _controllers() -> tuple[str, ...]:
@@ -319,26 +327,75 @@ def _renamed(exc: ConfigError, prefix: str, new: str) -> ConfigError:
     return ConfigError(field, exc.value, exc.expected)
 
 
-def _canonical(scenario, params, gains, engine_options: dict) -> dict:
+def _canonical(scenario, params, gains, engine_options: dict,
+               engine: str = "analytic") -> dict:
     """The pair fields of a run's objects: only the values that differ from the
-    defaults (a default value and no value are the same run)."""
+    defaults (a default value and no value are the same run), each in one form: -0.0
+    as 0.0; a 6-DOF run's planar start as its six values; an engine option at its
+    default, or one that selects only an implementation of the same numbers
+    (``implementation_options``: MuJoCo's ``passive`` callback), left out; a model path
+    as an absolute string."""
     top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
+    extra = {k: v for k, v in _overrides(scenario, _default(Scenario)).items() if k not in top}
+    if scenario.dof == 6:
+        eta0, nu0 = scenario.state0()
+        for name, value in (("eta0", eta0), ("nu0", nu0)):
+            extra.pop(name, None)
+            if any(value):
+                extra[name] = tuple(value)
     return {
-        "perturbation": pairs({k: v for k, v in scenario.plant_perturbation if v != 0.0}),
-        "vehicle": pairs(_overrides(params, _default(AUVParams))),
-        "gains": pairs(_overrides(gains, _default(ControllerGains))),
-        "scenario": pairs({k: v for k, v in _overrides(scenario, _default(Scenario)).items()
-                           if k not in top}),
-        "engine_options": pairs(engine_options),
+        "perturbation": _signless(pairs({k: v for k, v in scenario.plant_perturbation
+                                         if v != 0.0})),
+        "vehicle": _signless(pairs(_overrides(params, _default(AUVParams)))),
+        "gains": _signless(pairs(_overrides(gains, _default(ControllerGains)))),
+        "scenario": _signless(pairs(extra)),
+        "engine_options": _signless(pairs(_engine_identity(engine, engine_options))),
     }
+
+
+def _engine_identity(engine: str, options: dict) -> dict:
+    """The engine options that make the run what it is (see :func:`_canonical`)."""
+    if not options:
+        return {}
+    cls = ENGINES.lookup(engine)
+    defaults = getattr(cls, "option_defaults", {})
+    skip = getattr(cls, "implementation_options", ())
+    out = {}
+    for name, value in options.items():
+        if name in skip:
+            continue
+        if name.endswith("_path") and value is not None:
+            value = str(Path(value).resolve())
+            default = getattr(cls, "default_model", None)
+            if default is not None and value == str(Path(default).resolve()):
+                continue
+        if name in defaults and freeze(defaults[name]) == freeze(value):
+            continue
+        out[name] = value
+    return out
+
+
+def _signless(value):
+    """-0.0 as 0.0, everywhere in frozen pairs (the same number, one spelling)."""
+    if isinstance(value, float):
+        return value + 0.0
+    if isinstance(value, tuple):
+        return tuple(_signless(v) for v in value)
+    return value
 
 
 def inactive_of(cls, fields: dict, scenario, gains) -> list:
     """The options of a run (its RunConfig fields) that have no effect on it."""
     from auv_mujoco.vehicles import vehicle_of_dof
-    from auv_mujoco.vehicles.options import inactive_options
+    from auv_mujoco.vehicles.options import inactive_options, stays_in_plane
 
     controller = fields["controller"]
+    vehicle = vehicle_of_dof(scenario.dof)
+    nominal = dict(fields["vehicle"]).get("buoyancy_ratio", 1.0)
+    plant_ratio = nominal * (1.0 + dict(fields["perturbation"]).get("buoyancy_ratio", 0.0))
+    in_plane = stays_in_plane(vehicle, eta0=scenario.eta0, nu0=scenario.nu0,
+                              thrust_offset=scenario.thrust_offset, buoyancy_ratio=plant_ratio,
+                              callable_controller=controller.startswith(CALLABLE_PREFIX))
     return inactive_options(
         vehicle=vehicle_of_dof(scenario.dof), engine=fields["engine"],
         controller=None if controller.startswith(CALLABLE_PREFIX) else controller,
@@ -346,7 +403,8 @@ def inactive_of(cls, fields: dict, scenario, gains) -> list:
         param_overrides=dict(fields["vehicle"]), perturbation=dict(fields["perturbation"]),
         scenario_overrides=dict(fields["scenario"]),
         engine_options=dict(fields["engine_options"]), seed=fields["seed"],
-        noise_std=fields["noise_std"], current=scenario.current, n_steps=scenario.n_steps)
+        noise_std=fields["noise_std"], current=scenario.current, n_steps=scenario.n_steps,
+        in_plane=in_plane)
 
 
 def _drop(fields: dict, name: str) -> None:
@@ -358,6 +416,12 @@ def _drop(fields: dict, name: str) -> None:
         if name.startswith(prefix):
             fields[key] = tuple(p for p in fields[key] if p[0] != name[len(prefix):])
             return
+    if name.startswith("current."):  # that field of the current back to its default
+        field = name[len("current."):]
+        fields["scenario"] = tuple(
+            (k, tuple(p for p in v if p[0] != field) if k == "current" else v)
+            for k, v in fields["scenario"])
+        return
     for key in ("gains", "scenario", "engine_options"):
         fields[key] = tuple(p for p in fields[key] if p[0] != name)
 

@@ -139,10 +139,16 @@ class _Clock:
 
 
 def _json_run(run: RunConfig) -> dict:
-    """The run's configuration as JSON (an engine option that is an object: its repr)."""
+    """The run's configuration as JSON (:meth:`RunConfig.to_dict`; an engine option
+    that JSON cannot hold: its repr)."""
+    import json
+
     out = run.to_dict()
-    out["engine_options"] = {k: v if isinstance(v, (str, int, float, bool, type(None)))
-                             else repr(v) for k, v in out["engine_options"].items()}
+    for k, v in out["engine_options"].items():
+        try:
+            json.dumps(v, allow_nan=False)
+        except (TypeError, ValueError):
+            out["engine_options"][k] = repr(v)
     return out
 
 
@@ -174,18 +180,19 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
     for n in range(n_steps + 1):
         eta_n, nu_n = plant_engine.state()
         check_state(scenario, n, t[n], eta_n, nu_n)
-        # The loop owns the state: it records the plant's state first and hands the
-        # controller read-only views of the record (no controller edits either).
+        # The loop owns the state: it records the plant's state, then hands the
+        # controller read-only copies (what it does to them reaches neither the record
+        # nor the plant; an edit in place is refused).
         eta[n], nu[n] = eta_n, nu_n
-        eta_view, nu_view = eta[n].view(), nu[n].view()
+        eta_view, nu_view = eta[n].copy(), nu[n].copy()
         eta_view.flags.writeable = nu_view.flags.writeable = False
         try:
             out = ctrl(t[n], eta_view, nu_view)
         except ValueError as exc:
-            if "read-only" not in str(exc):
+            if str(exc) != "assignment destination is read-only":
                 raise
             raise ConfigError("controller", ctrl, "a controller that leaves eta and nu "
-                              "unchanged (they are read-only views of the recorded "
+                              "unchanged (they are read-only copies of the recorded "
                               "state; copy them to change them)") from None
         tau[n] = check_tau(n, t[n], out, dof)
         if n < n_steps:

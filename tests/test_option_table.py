@@ -5,7 +5,9 @@ loop owns its state; a study's per-case fields belong to the study."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -315,6 +317,29 @@ def test_a_controller_cannot_rewrite_the_recorded_state():
     assert np.array_equal(np.array([e for e, _ in seen]), result.eta)
     assert np.array_equal(np.array([n for _, n in seen]), result.nu)
     assert not seen[0][0].flags.writeable and result.eta.flags.writeable
+    honest = simulate(lambda t, eta, nu: np.array([5.0, 0.0, 0.0]), duration=0.05, dt=0.01,
+                      noise_std=0.0)
+
+    def through_the_base(t, eta, nu):
+        if eta.base is not None:
+            eta.base[...] = 42.0
+        return np.array([5.0, 0.0, 0.0])
+
+    def writes_turned_on(t, eta, nu):
+        eta.flags.writeable = True  # its own copy: allowed, and reaches nothing
+        eta[0] = 99.0
+        return np.array([5.0, 0.0, 0.0])
+
+    for vandal in (through_the_base, writes_turned_on):
+        assert _same(simulate(vandal, duration=0.05, dt=0.01, noise_std=0.0), honest)
+
+
+@pytest.mark.parametrize("tau", [np.array([1j, 0, 0]), ["1", "0", "0"], [True, False, False],
+                                 [object(), 0, 0]])
+def test_a_control_that_is_not_real_numbers_is_refused_not_coerced(tau):
+    with pytest.raises(ConfigError, match=r"^controller=.returned .* is invalid: expected "
+                                          r"tau of 3 real numbers"):
+        simulate(lambda t, eta, nu: tau, duration=0.05, dt=0.01)
 
 
 # --- a study's per-case fields belong to the study --------------------------------------------
@@ -389,17 +414,17 @@ def test_gain_modes_name_real_modes():
                                          "[1e-06, 1] s"),
     ({"noise_std": 1e308}, "Scenario.noise_std=1e+308 is invalid: expected a disturbance "
                            "sigma in [0, 1e+15] N"),
-    ({"memory_window": 6}, "memory_window=6 is invalid: expected an option that acts on this "
-                           "run: a window of 6 samples spans the whole run (6 samples): the "
-                           "same run as full memory (memory_window=None), so it would have "
-                           "no effect"),
+    ({"memory_window": 5}, "memory_window=5 is invalid: expected an option that acts on this "
+                           "run: a window of 5 past samples spans the whole run (5 steps): "
+                           "the same run as full memory (memory_window=None), so it would "
+                           "have no effect"),
 ])
 def test_odd_api_inputs_are_one_package_error(kwargs, line):
     with pytest.raises(ConfigError) as info:
         simulate("hybrid", **{"duration": 0.05, "dt": 0.01, **kwargs})
     assert str(info.value) == line
-    assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=5).metadata["gains"][
-        "memory_window"] == 5
+    assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=4).metadata["gains"][
+        "memory_window"] == 4
 
 
 _GAIN_VALUES = {name: [_changed(name, getattr(ControllerGains(), name)),
@@ -416,8 +441,9 @@ def test_a_sweep_over_a_gain_runs_it_where_it_acts_and_only_there(controllers, n
                                                                   both):
     changed, default = _GAIN_VALUES[name]
     values = (changed, default) if both else (changed,)
+    tilted = {"dof": 6, "eta0": (0.0, 0.0, 0.0, 0.05, 0.0, 0.0)}  # it leaves the plane
     spec = SweepSpec(controllers=tuple(controllers), gains={name: values}, duration=1.0,
-                     dt=0.01, scenario={"dof": dof} if dof == 6 else {})
+                     dt=0.01, scenario=tilted if dof == 6 else {})
     vehicle = vehicle_of_dof(dof)
     acts_on = [c for c in controllers
                if not _verdict(vehicle, c, ControllerGains(), **{name: changed})]
@@ -432,3 +458,97 @@ def test_a_sweep_over_a_gain_runs_it_where_it_acts_and_only_there(controllers, n
         assert (name in dict(run.gains)) <= (run.controller in acts_on)
     per_controller = {c: sum(r.controller == c for r in runs) for c in controllers}
     assert per_controller == {c: len(values) if c in acts_on else 1 for c in controllers}
+
+
+
+def test_a_free_run_that_never_leaves_the_plane_refuses_its_out_of_plane_options(monkeypatch):
+    level = dict(SHORT, dof=6, eta0=(0.0, 0.0, 0.4), nu0=(0.0, 0.0, -0.1),
+                 current={"speed": 0.2, "direction": 0.8, "std": 0.05})
+    for options, field in (({"depth_kp": 10.0}, "depth_kp"),
+                           ({"attitude": "restoring"}, "attitude"),
+                           ({"params": AUVParams(Z_w=-30.0)}, "params.Z_w"),
+                           ({"plant_perturbation": {"metacentric_height": 0.5}},
+                            "plant_perturbation.metacentric_height")):
+        with pytest.raises(ConfigError, match=rf"^{field}=.*this run never leaves the plane"):
+            simulate("hybrid", **level, **options)
+        # a tilted start, a thrust line below the centre of gravity, a heavier plant or a
+        # callable leave it: the same options act
+        for leave in ({"eta0": (0.0, 0.0, 0.0, 0.05, 0.0, 0.4)},
+                      {"thrust_offset": (0.0, 0.0, -0.1)},
+                      {"params": AUVParams(buoyancy_ratio=0.98)}):
+            if "params" in leave and "params" in options:
+                continue
+            simulate("hybrid", **{**level, **leave, **options})
+    base = simulate("hybrid", **level)
+    _unchecked(monkeypatch)
+    for options in ({"depth_kp": 10.0, "roll_kd": 3.0}, {"attitude": "restoring"},
+                    {"params": AUVParams(Z_w=-30.0, inertia_x=9.0, gravity=9.0)},
+                    {"plant_perturbation": {"metacentric_height": 0.5, "K_pdot": 0.4}}):
+        assert _same(base, simulate("hybrid", **level, **options)), options
+    assert not _same(base, simulate("hybrid", **{**level, "eta0": (0, 0, 0, 0.05, 0, 0.4)},
+                                    depth_kp=10.0, roll_kp=3.0))
+
+
+def test_current_fields_without_effect_and_a_one_step_gauss_markov_seed():
+    with pytest.raises(ConfigError, match=r"^current\.time_constant=5\.0 is invalid: .*this "
+                                          r"current is steady \(std=0\)"):
+        simulate("pd", duration=0.05, dt=0.01, current={"speed": 0.2, "time_constant": 5.0})
+    with pytest.raises(ConfigError, match=r"^current\.direction=1\.0 is invalid: .*still "
+                                          r"water"):
+        simulate("pd", duration=0.05, dt=0.01, current={"direction": 1.0})
+    with pytest.raises(ConfigError, match=r"^seed=3 is invalid"):
+        simulate("pd", duration=0.01, dt=0.01, noise_std=0.0, seed=3,
+                 current={"speed": 0.2, "std": 0.05})
+    study = [s.config({"duration": 1.0, "current": {"speed": 0.0, "direction": 1.0}})
+             for s in (RunSpec("pd"),)]
+    assert dict(study[0].scenario)["current"] == (("direction", 0.0), ("speed", 0.0),
+                                                  ("std", 0.0), ("time_constant", 60.0))
+
+
+def test_one_run_one_hash_across_spellings_of_engine_options_and_starts():
+    from pathlib import Path
+
+    from auv_mujoco.mujoco.hydrodynamics import FluidHull
+    from auv_mujoco.mujoco.model import DEFAULT_MODEL
+
+    key = RunConfig("hybrid", "mujoco").run_key()
+    for options in ({"integrator": "RK4"}, {"hydrodynamics": "table1"}, {"passive": "python"},
+                    {"fluid_hull": None}, {"model_path": DEFAULT_MODEL},
+                    {"model_path": str(DEFAULT_MODEL)}):
+        assert RunConfig.from_options("hybrid", "mujoco", **options).run_key() == key, options
+    rel = os.path.relpath(DEFAULT_MODEL)
+    assert RunConfig.from_options("hybrid", "mujoco", model_path=rel).run_key() == key
+    assert RunConfig.from_options("hybrid", "mujoco", model_path=Path(rel)).run_key() == key
+    assert RunConfig("hybrid", noise_std=-0.0).run_key() == RunConfig("hybrid",
+                                                                      noise_std=0.0).run_key()
+    assert RunConfig("hybrid", gains={"yaw": "hold", "yaw_kp": -0.0}).run_key() == \
+        RunConfig("hybrid", gains={"yaw": "hold", "yaw_kp": 0.0}).run_key()
+    six = RunConfig("hybrid", scenario={"dof": 6, "eta0": (1.0, 2.0, 0.5)})
+    assert six == RunConfig("hybrid", scenario={"dof": 6, "eta0": (1, 2, 0, 0, 0, 0.5)})
+    assert RunConfig("hybrid", scenario={"dof": 6, "eta0": (0.0,) * 6}).scenario == (
+        ("dof", 6),)
+    # a run with a hull is rerun from its own record, to the same hash
+    run = RunConfig.from_options("pd", "mujoco", hydrodynamics="fluid", duration=0.05,
+                                 dt=0.01, fluid_hull=FluidHull(semi_axes=(0.7, 0.25, 0.25)))
+    result = simulate(run)
+    again = RunConfig.from_dict(json.loads(json.dumps(result.metadata["run"])))
+    assert again.run_key() == result.metadata["config_hash"] == run.run_key()
+    assert _same(simulate(again), result)
+    for options, line in (({"integrator": "rk4"}, "RunConfig.engine_options.integrator='rk4'"),
+                          ({"hydrodynamics": "Fluid"},
+                           "RunConfig.engine_options.hydrodynamics='Fluid'"),
+                          ({"passive": 1}, "RunConfig.engine_options.passive=1"),
+                          ({"model_path": "/nonexistent.xml"},
+                           "RunConfig.engine_options.model_path='/nonexistent.xml'")):
+        with pytest.raises(ConfigError) as info:
+            RunConfig.from_dict({"controller": "hybrid", "engine": "mujoco",
+                                 "engine_options": options})
+        assert str(info.value).startswith(line + " is invalid: expected")
+
+
+def test_a_random_perturbation_that_acts_on_no_run_is_refused():
+    from auv_mujoco.sweep.draws import RandomDraws
+
+    with pytest.raises(ConfigError, match=r"^sweep\.random\.perturb\.Z_w=0\.5 is invalid"):
+        SweepSpec(controllers=("pd",), random=RandomDraws(draws=3, perturb={"Z_w": 0.5}),
+                  duration=0.05, dt=0.01).runs()

@@ -16,6 +16,8 @@ model), ``model_path`` (an MJCF with the vehicle's named elements; default
 
 from __future__ import annotations
 
+import dataclasses
+
 import contextlib
 from pathlib import Path
 
@@ -54,8 +56,16 @@ _BAD_NAMES = {"BADQPOS", "BADQVEL", "BADQACC", "BADCTRL"}
 
 
 def _hull(value) -> FluidHull | None:
+    """None, a FluidHull, or its ``(name, value)`` pairs as a RunConfig stores it (also
+    as JSON lists)."""
     if value is None or isinstance(value, FluidHull):
         return value
+    if isinstance(value, (list, tuple)) and all(
+            isinstance(p, (list, tuple)) and len(p) == 2 and isinstance(p[0], str)
+            for p in value):
+        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in value}
+        if set(fields) <= {f.name for f in dataclasses.fields(FluidHull)}:
+            return FluidHull(**fields)
     raise ConfigError("fluid_hull", value, "None or a FluidHull(semi_axes, fluidcoef)")
 
 
@@ -67,6 +77,22 @@ class MujocoEngine(Engine):
     option_defaults = _DEFAULTS
     # An option that acts only in one mode of another (auv_mujoco.vehicles.options).
     option_modes = {"fluid_hull": ("hydrodynamics", ("fluid",))}
+    # Options that choose how the same numbers are computed (the passive callback in
+    # Python or compiled): not part of a run's identity (its RunConfig and hash).
+    implementation_options = ("passive",)
+
+    @classmethod
+    def check_options(cls, options: dict) -> None:
+        """The options' values, checked as the engine checks them, without building it
+        (a RunConfig refuses what this engine would refuse)."""
+        opts = {**_DEFAULTS, **options}
+        check_choice("hydrodynamics", opts["hydrodynamics"], cls.hydrodynamics_modes)
+        check_choice("integrator", opts["integrator"], INTEGRATORS)
+        check_choice("passive", opts["passive"], CALLBACKS)
+        _hull(opts["fluid_hull"])
+        path = opts["model_path"]
+        if path is not None and (not isinstance(path, (str, Path)) or not Path(path).is_file()):
+            raise ConfigError("model_path", path, "None or the path of an MJCF file")
 
     dof = 3
     default_model = DEFAULT_MODEL

@@ -301,6 +301,9 @@ class SweepSpec:
         axes += [("controller", "gains", n, v) for n, v in self.base_gains]
         axes += [("sweep.perturb", "perturbation", n, v) for n, values in self.perturb
                  for v in values if v != 0.0]
+        if self.random is not None:
+            axes += [("sweep.random.perturb", "perturbation", n, r)
+                     for n, r in self.random.perturb if r != 0.0]
         axes += [("vehicle", "vehicle", n, v) for n, v in self.vehicle]
         axes += [("scenario", "scenario", n, v) for n, v in self.scenario]
         axes += [(f"engine_options.{e}", "engine_options", n, v)

@@ -36,9 +36,11 @@ from collections.abc import Mapping
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.vehicles import VEHICLES, Vehicle
+from auv_mujoco.vehicles.free import OUT_OF_PLANE_FIELDS
 from auv_mujoco.vehicles.planar import TABLE1
 
-__all__ = ["GAIN_MODES", "Inactive", "check_active", "inactive_options"]
+__all__ = ["GAIN_MODES", "IN_PLANE", "Inactive", "check_active", "inactive_options",
+           "stays_in_plane"]
 
 # A gain that acts only when the gain named first has one of the values that follow.
 GAIN_MODES: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -80,7 +82,7 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
                      perturbation: Mapping = {}, scenario_overrides: Mapping = {},  # noqa: B006
                      engine_options: Mapping = {}, seed: int = 0,  # noqa: B006
                      noise_std: float = 0.0, current=None,
-                     n_steps: int | None = None) -> list[Inactive]:
+                     n_steps: int | None = None, in_plane: bool = False) -> list[Inactive]:
     """Every given option that has no effect on the run, in a fixed order (gains,
     nominal parameters, perturbation, scenario, seed, engine options); empty when all act.
 
@@ -88,7 +90,10 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
     ``gains``: the run's full :class:`~auv_mujoco.controllers.ControllerGains` (for the
     modes); the ``*_overrides``, ``perturbation`` and ``engine_options``: the values
     given (non-default), by name; ``n_steps``: the run's length in steps, if known (a
-    memory window that spans the whole run is full memory)."""
+    memory window that spans the whole run is full memory); ``in_plane``: whether a run
+    of a vehicle that moves out of the plane provably never leaves it
+    (:func:`stays_in_plane`): then its out-of-plane gains and parameters act on
+    nothing."""
     from auv_mujoco.controllers import CONTROLLERS
 
     out: list[Inactive] = []
@@ -107,9 +112,11 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
             why = (f"{name} is read by the {_names(users)} controller(s), not by "
                    f"{controller!r}")
         elif name == "memory_window" and n_steps is not None and value is not None \
-                and value >= n_steps + 1:
-            why = (f"a window of {value} samples spans the whole run ({n_steps + 1} "
-                   "samples): the same run as full memory (memory_window=None)")
+                and value >= n_steps:
+            why = (f"a window of {value} past samples spans the whole run ({n_steps} steps): "
+                   "the same run as full memory (memory_window=None)")
+        elif in_plane and name in vehicle.gains:
+            why = f"{name} regulates depth, roll and pitch, and {IN_PLANE}"
         elif name in GAIN_MODES and getattr(gains, GAIN_MODES[name][0]) not in \
                 GAIN_MODES[name][1]:
             mode, values = GAIN_MODES[name]
@@ -123,6 +130,10 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
     model_reads = TABLE1 if cls is not None and cls.uses_model else ()
     plant_text = (f"the {vehicle.name!r} vehicle's plant"
                   + (" under MuJoCo's fluid model (hydrodynamics='fluid')" if fluid else ""))
+    if in_plane:
+        plant_reads = tuple(n for n in plant_reads if n not in OUT_OF_PLANE_FIELDS
+                            or n == "buoyancy_ratio")
+        plant_text += f" (which {IN_PLANE})"
     for name, value in param_overrides.items():
         if name in plant_reads or name in model_reads:
             continue
@@ -140,7 +151,9 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
         if name not in vehicle.scenario and elsewhere:
             out.append(Inactive(name, value, f"{name} acts on the {' or '.join(elsewhere)} "
                                 f"vehicle only, and this run's vehicle is {vehicle.name!r}"))
-    random_current = current is not None and getattr(current, "std", 0.0) > 0
+    out += _current_fields(current)
+    random_current = current is not None and getattr(current, "std", 0.0) > 0 and (
+        n_steps is None or n_steps > 1)
     if seed != 0 and noise_std == 0 and not random_current:
         out.append(Inactive("seed", seed, "the seed draws the disturbance and a Gauss-Markov "
                             "current, and this run has noise_std=0 and no random current"))
@@ -157,6 +170,49 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
                     out.append(Inactive(name, value, f"{name} acts only with "
                                         f"{mode}={values[0]!r}, and this run has "
                                         f"{mode}={current_mode!r}"))
+    return out
+
+
+IN_PLANE = ("this run never leaves the plane: it starts level in the plane at rest out "
+            "of it, with neutral buoyancy, a thrust line at the centre of gravity's height "
+            "and a registered controller, so depth, roll and pitch stay 0")
+
+
+def stays_in_plane(vehicle: Vehicle, *, eta0, nu0, thrust_offset, buoyancy_ratio: float,
+                   callable_controller: bool) -> bool:
+    """Whether a run of ``vehicle`` provably stays in the plane z = phi = theta = 0: a
+    vehicle that moves out of the plane, started there (``eta0``, ``nu0`` of its own
+    length, or the planar three), with neutral buoyancy in the plant, no vertical thrust
+    offset (a thrust line off the centre of gravity's height turns planar forces into
+    roll and pitch moments; one off it in x or y only into a yaw moment) and a
+    registered controller (the attitude PD of a state in the plane is zero; the
+    disturbance and the current are horizontal). Then nothing drives heave, roll or
+    pitch: the equations keep them exactly 0."""
+    if vehicle.dof != 6 or callable_controller or buoyancy_ratio != 1.0 \
+            or thrust_offset[2] != 0.0:
+        return False
+    out_of_plane = [i for i, s in enumerate(vehicle.slots) if s in (2, 3, 4)]
+    return all(len(v) != vehicle.dof or all(v[i] == 0.0 for i in out_of_plane)
+               for v in (eta0, nu0))
+
+
+def _current_fields(current) -> list[Inactive]:
+    """A current's fields that act on nothing: the Gauss-Markov time constant of a
+    steady current, the direction of still water."""
+    if current is None:
+        return []
+    from auv_mujoco.current import Current
+
+    default = Current()
+    out = []
+    if current.std == 0.0 and current.time_constant != default.time_constant:
+        out.append(Inactive("current.time_constant", current.time_constant,
+                            "the time constant shapes the Gauss-Markov speed, and this "
+                            "current is steady (std=0)"))
+    if current.speed == 0.0 and current.std == 0.0 and current.direction != default.direction:
+        out.append(Inactive("current.direction", current.direction,
+                            "this current is still water (speed=0, std=0): it has no "
+                            "direction"))
     return out
 
 
