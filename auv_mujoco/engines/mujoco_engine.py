@@ -16,9 +16,8 @@ model), ``model_path`` (an MJCF with the vehicle's named elements; default
 
 from __future__ import annotations
 
-import dataclasses
-
 import contextlib
+import dataclasses
 from pathlib import Path
 
 import mujoco
