@@ -137,6 +137,14 @@ def test_under_mujocos_fluid_model_table1_damping_does_not_act(monkeypatch):
     assert _same(base, simulate("pd", "mujoco", plant_perturbation={"X_u": 0.5}, **kwargs))
     hull = {"fluid_hull": None}
     assert _same(base, simulate("pd", "mujoco", **kwargs, **hull))
+    # the sliding laws' model still reads Table 1's damping: a nominal change acts there
+    monkeypatch.undo()
+    with pytest.raises(ConfigError, match=r"^params\.X_u=-100\.0 is invalid: .*does not read "
+                                          r"X_u, the controller reads no nominal model"):
+        simulate("pd", "mujoco", params=AUVParams(X_u=-100.0), **kwargs)
+    hybrid = simulate("hybrid", "mujoco", **kwargs)
+    assert not _same(hybrid, simulate("hybrid", "mujoco", params=AUVParams(X_u=-100.0),
+                                      **kwargs))
 
 
 def test_the_seed_acts_only_when_something_random_is_drawn():
@@ -144,6 +152,8 @@ def test_the_seed_acts_only_when_something_random_is_drawn():
                        r"on this run: the seed draws the disturbance and a Gauss-Markov "
                        r"current, and this run has noise_std=0 and no random current"):
         simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=3)
+    with pytest.raises(ConfigError, match=r"^seed=3 is invalid"):  # a steady current
+        simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=3, current={"speed": 0.1})
     a = simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=0,
                  current={"speed": 0.1, "std": 0.05})
     b = simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=3,
@@ -169,6 +179,10 @@ def test_the_seed_acts_only_when_something_random_is_drawn():
     (lambda: simulate("pd", duration=0.05, params=AUVParams(Z_w=-50.0)),
      "params.Z_w=-50.0 is invalid: expected an option that acts on this run: the 'planar' "
      "vehicle's plant does not read Z_w, the controller reads no nominal model, so it "
+     "would have no effect"),
+    (lambda: simulate("hybrid", duration=0.05, params=AUVParams(K_pp=-1.0)),
+     "params.K_pp=-1.0 is invalid: expected an option that acts on this run: the 'planar' "
+     "vehicle's plant does not read K_pp, nor does the controller's model (Table 1), so it "
      "would have no effect"),
     (lambda: simulate("hybrid", "mujoco", duration=0.05, fluid_hull=_hull()),
      "fluid_hull=(('fluidcoef', (0.5, 0.25, 1.5, 1.0, 1.0)), ('semi_axes', (0.75, 0.25, "
@@ -552,3 +566,16 @@ def test_a_random_perturbation_that_acts_on_no_run_is_refused():
     with pytest.raises(ConfigError, match=r"^sweep\.random\.perturb\.Z_w=0\.5 is invalid"):
         SweepSpec(controllers=("pd",), random=RandomDraws(draws=3, perturb={"Z_w": 0.5}),
                   duration=0.05, dt=0.01).runs()
+
+
+
+def test_a_scenario_field_of_another_vehicle_is_named_by_the_table():
+    found = inactive_options(vehicle=PLANAR, engine="analytic", controller="hybrid",
+                             gains=ControllerGains(), gain_overrides={},
+                             scenario_overrides={"thrust_offset": (0.0, 0.0, -0.1)})
+    assert [(f.field, f.why) for f in found] == [
+        ("thrust_offset", "thrust_offset acts on the free vehicle only, and this run's "
+                          "vehicle is 'planar'")]
+    assert inactive_options(vehicle=FREE, engine="analytic", controller="hybrid",
+                            gains=ControllerGains(), gain_overrides={},
+                            scenario_overrides={"thrust_offset": (0.0, 0.0, -0.1)}) == []

@@ -39,8 +39,7 @@ from auv_mujoco.vehicles import VEHICLES, Vehicle
 from auv_mujoco.vehicles.free import OUT_OF_PLANE_FIELDS
 from auv_mujoco.vehicles.planar import TABLE1
 
-__all__ = ["GAIN_MODES", "IN_PLANE", "Inactive", "check_active", "inactive_options",
-           "stays_in_plane"]
+__all__ = ["GAIN_MODES", "IN_PLANE", "Inactive", "inactive_options", "stays_in_plane"]
 
 # A gain that acts only when the gain named first has one of the values that follow.
 GAIN_MODES: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -214,11 +213,3 @@ def _current_fields(current) -> list[Inactive]:
                             "this current is still water (speed=0, std=0): it has no "
                             "direction"))
     return out
-
-
-def check_active(**run) -> None:
-    """:func:`inactive_options`, raising the first option without effect as a
-    :class:`~auv_mujoco.errors.ConfigError` naming it and why."""
-    found = inactive_options(**run)
-    if found:
-        raise found[0].error()
