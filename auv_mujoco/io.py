@@ -24,8 +24,8 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["atomic_directory", "atomic_path", "discard", "json_text", "partial_files",
-           "write_json", "write_text"]
+__all__ = ["atomic_directory", "atomic_path", "discard", "json_text", "naming",
+           "partial_files", "write_json", "write_text"]
 
 def _read_umask() -> int:
     """The process umask, read without changing it where the OS tells it (Linux)."""
@@ -71,6 +71,23 @@ def _unregister(path: str) -> None:
 
 
 @contextlib.contextmanager
+def naming(path, *temporaries):
+    """Raise an OSError of the body again naming ``path``, the file being written, when
+    it names no file or only one of ``temporaries`` (a writer's error often names none,
+    e.g. pyarrow's ``Error writing bytes to file`` on a full disk): the same errno (so
+    the same OSError subclass), its system message, ``filename`` = ``path``; without an
+    errno, an OSError whose message starts with ``path``."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.filename not in (None, *map(str, temporaries)):
+            raise
+        if exc.errno:
+            raise OSError(exc.errno, os.strerror(exc.errno), str(path)) from exc
+        raise OSError(f"{path}: {exc}") from exc
+
+
+@contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path in the target's directory; rename it onto ``path`` on
     success, delete it on any error (including KeyboardInterrupt). An OSError that
@@ -82,14 +99,12 @@ def atomic_path(path):
     os.close(fd)
     os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp's 0600 would make results private
     try:
-        yield Path(tmp)
-        os.replace(tmp, path)
-    except BaseException as exc:
+        with naming(path, tmp):
+            yield Path(tmp)
+            os.replace(tmp, path)
+    except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        if isinstance(exc, OSError) and exc.errno and exc.filename in (None, tmp):
-            # name the file being written (a writer's error often names none)
-            raise OSError(exc.errno, os.strerror(exc.errno), str(path)) from exc
         raise
     finally:
         with _partial_lock:

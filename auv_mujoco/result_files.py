@@ -87,7 +87,7 @@ from pathlib import Path
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.io import atomic_directory, json_text
+from auv_mujoco.io import atomic_directory, json_text, naming
 from auv_mujoco.result import (
     COLUMNS,
     DOFS,
@@ -128,10 +128,11 @@ def save(result, directory, *, t_from: float = 0.0, format: str = "parquet",
         raise ConfigError("format", format, "one of " + ", ".join(map(repr, FORMATS)))
     meta = result.metadata
     _check_metadata(meta)
+    _check_run_key(meta, "Result.metadata")
     extra = dict(extra or {})
     _check_extra(extra)
     _check_finite(result)
-    d = Path(directory)
+    d = _directory(directory)
     target = Path(os.path.abspath(d))  # "." and "a/.." name the folder itself
     if target.parent == target:
         raise ConfigError("directory", str(d), "a folder for the run, not the root")
@@ -146,24 +147,36 @@ def save(result, directory, *, t_from: float = 0.0, format: str = "parquet",
             name = TRAJECTORY_FILES[format]
             trajectory = {"file": name, "dof": result.dof, "rows": int(np.shape(result.t)[0]),
                           "sha256": _column_digests(result.table(), result.columns())}
-            if format == "parquet":
-                _write_parquet(tmp / name, result, trajectory["sha256"], config_hash)
-            else:
-                _write_csv(tmp / name, result.table(), result.columns())
+            with naming(d / name, tmp / name):  # a writer's error names the run's file
+                if format == "parquet":
+                    _write_parquet(tmp / name, result, trajectory["sha256"], config_hash)
+                else:
+                    _write_csv(tmp / name, result.table(), result.columns())
             files[name] = _file_record((tmp / name).read_bytes())
         for name, text in documents.items():
             data = text.encode("utf-8")
-            _write_bytes(tmp / name, data)
+            _write_bytes(tmp / name, data, d / name)
             files[name] = _file_record(data)
         record = {"version": VERSION, "format": format, "config_hash": config_hash,
                   "metadata_sha256": _metadata_digest(meta), "files": files,
                   "trajectory": trajectory}
-        _write_bytes(tmp / METADATA, json_text({**meta, RECORD_KEY: record}).encode("utf-8"))
+        _write_bytes(tmp / METADATA, json_text({**meta, RECORD_KEY: record}).encode("utf-8"),
+                     d / METADATA)
     return d
 
 
-def _write_bytes(path: Path, data: bytes) -> None:
-    with open(path, "wb") as f:
+def _directory(directory) -> Path:
+    """``directory`` as a Path; a ConfigError for anything but a str or os.PathLike."""
+    try:
+        if isinstance(directory, (str, os.PathLike)):
+            return Path(directory)
+    except TypeError:  # an os.PathLike naming bytes
+        pass
+    raise ConfigError("directory", directory, "a path: a str or os.PathLike")
+
+
+def _write_bytes(path: Path, data: bytes, name: Path) -> None:
+    with naming(name, path), open(path, "wb") as f:
         f.write(data)
 
 
@@ -232,10 +245,20 @@ def _check_metadata(meta) -> None:
     _check_json(meta, "Result.metadata")
 
 
-def _check_json(value, where: str) -> None:
-    """``value`` is JSON as it will be read back: str keys, finite numbers."""
+def _check_json(value, where: str, *, finite: bool = True) -> None:
+    """``value`` is JSON as it will be read back: str keys, JSON values (``finite``:
+    finite numbers only); a value nested too deeply to write, or holding itself, is
+    refused too."""
+    try:
+        _check_json_value(value, where, finite)
+    except RecursionError:
+        raise ConfigError(where, "a value nested too deeply or holding itself",
+                          "JSON a few hundred levels deep at most") from None
+
+
+def _check_json_value(value, where: str, finite: bool) -> None:
     if isinstance(value, float):
-        if not math.isfinite(value):
+        if finite and not math.isfinite(value):
             raise ConfigError(where, value, "a finite number (JSON has no NaN or infinity)")
     elif value is None or isinstance(value, (str, int)):
         return
@@ -243,22 +266,47 @@ def _check_json(value, where: str) -> None:
         for key, item in value.items():
             if not isinstance(key, str):
                 raise ConfigError(f"{where}[{key!r}]", key, "a str key (JSON)")
-            _check_json(item, f"{where}[{key!r}]")
+            _check_json_value(item, f"{where}[{key!r}]", finite)
     elif isinstance(value, (list, tuple)):
         for i, item in enumerate(value):
-            _check_json(item, f"{where}[{i}]")
+            _check_json_value(item, f"{where}[{i}]", finite)
     else:
-        raise ConfigError(where, value, "a JSON value: a str, int, finite float, bool, "
-                          "None, list or dict")
+        raise ConfigError(where, value, "a JSON value: a str, int, " + (
+            "finite " if finite else "") + "float, bool, None, list or dict")
+
+
+def _check_run_key(meta: dict, where: str) -> None:
+    """Metadata holding both ``run`` and ``config_hash`` (as :func:`simulate` writes it):
+    the hash is the run's own, ``RunConfig.from_dict(meta["run"]).run_key()``; else a
+    ConfigError naming ``where`` (the field, or the file read)."""
+    if "run" not in meta or "config_hash" not in meta:
+        return
+    from auv_mujoco.runconfig import RunConfig
+
+    try:
+        key = RunConfig.from_dict(meta["run"]).run_key()
+    except ConfigError as exc:
+        raise ConfigError(f"{where}['run']", meta["run"], "a run RunConfig.from_dict "
+                          f"reads ({exc})") from None
+    except Exception as exc:  # anything else that is no run (a load reads any JSON)
+        raise ConfigError(f"{where}['run']", meta["run"], "a run RunConfig.from_dict "
+                          f"reads ({type(exc).__name__}: {exc})") from None
+    if meta["config_hash"] != key:
+        raise ConfigError(f"{where}['config_hash']", meta["config_hash"], f"{key!r}, the "
+                          "hash of its run (RunConfig.from_dict(metadata['run']).run_key())")
 
 
 def _check_extra(extra: dict) -> None:
-    for name in extra:
+    """Plain names, and contents that are JSON as they will be read back (str keys: JSON
+    would write the key 1 as "1"; NaN may stand for an undefined metric, as in
+    metrics.json)."""
+    for name, obj in extra.items():
         if (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*",
                                                           name)
                 or name in RUN_FILES):
             raise ConfigError("extra", name, "a plain file name other than "
                               + ", ".join(RUN_FILES))
+        _check_json(obj, f"extra[{name!r}]", finite=False)
 
 
 def _extra_text(name: str, obj) -> str:
@@ -362,7 +410,7 @@ def load(directory):
     (see the module); one ConfigError naming the file and what failed otherwise."""
     from auv_mujoco.result import Result
 
-    d = Path(directory)
+    d = _directory(directory)
     meta_path = d / METADATA
     if not meta_path.is_file():
         raise ConfigError(str(d), "no metadata.json", "a directory holding a run saved by "
@@ -370,11 +418,12 @@ def load(directory):
                           "or trajectory.csv (a run saved with format='none' has none)")
     meta = _read_metadata(meta_path)
     record = _record(meta_path, meta.pop(RECORD_KEY))
-    _check(meta_path, _metadata_digest(meta) == record["metadata_sha256"],
+    _check(meta_path, _loaded_digest(meta_path, meta) == record["metadata_sha256"],
            "metadata digest", "the sha256 its record holds: the metadata changed after it "
            "was saved")
     _check(meta_path, meta.get("config_hash") == record["config_hash"], "config_hash",
            "the config_hash its record holds")
+    _check_run_key(meta, f"{meta_path}: metadata")
     contents = {name: _read_checked(d / name, expected)
                 for name, expected in record["files"].items()}
     trajectory = record["trajectory"]
@@ -410,14 +459,43 @@ def _check(path: Path, ok: bool, what: str, expected: str) -> None:
 
 def _read_metadata(path: Path) -> dict:
     try:
-        meta = json.loads(path.read_bytes().decode("utf-8"))
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError(str(path), "unreadable", f"a readable file ({exc.strerror})") from None
+    try:
+        meta = json.loads(data.decode("utf-8"), parse_constant=_no_constant,
+                          parse_float=_finite_float)
     except (UnicodeDecodeError, ValueError) as exc:
         raise ConfigError(str(path), "not JSON", f"the JSON Result.save wrote ({exc})") from None
+    except RecursionError:
+        raise ConfigError(str(path), "JSON nested too deeply", "the JSON Result.save "
+                          "wrote") from None
     if not isinstance(meta, dict):
         raise ConfigError(str(path), f"a JSON {type(meta).__name__}", "a JSON object")
     if RECORD_KEY not in meta:
         raise ConfigError(str(path), f"no {RECORD_KEY} record", _SAVED_BEFORE)
     return meta
+
+
+def _no_constant(name: str):
+    raise ValueError(f"{name}: the metadata holds finite numbers only")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{text}: the metadata holds finite numbers only")
+    return value
+
+
+def _loaded_digest(path: Path, meta: dict) -> str:
+    """The metadata digest of what was read (a value JSON reads but cannot write back,
+    e.g. nested too deeply, is refused)."""
+    try:
+        return _metadata_digest(meta)
+    except (RecursionError, ValueError):
+        raise ConfigError(str(path), "JSON nested too deeply", "the JSON Result.save "
+                          "wrote") from None
 
 
 def _record(path: Path, record) -> dict:
@@ -527,7 +605,7 @@ def _read_parquet(path: Path, data: bytes, record: dict) -> dict[str, np.ndarray
                   and info["sha256"] == trajectory["sha256"]
                   and info["config_hash"] == record["config_hash"]
                   and info["dof"] == trajectory["dof"])
-    except (KeyError, TypeError, ValueError):
+    except (KeyError, TypeError, ValueError, RecursionError):
         raise ConfigError(str(path), "schema metadata", "the auv_mujoco schema metadata Result"
                           ".save writes (columns, derived, rows, sha256, config_hash)") from None
     if not agrees:
@@ -552,7 +630,7 @@ def _rebuild_eta_d(path: Path, t: np.ndarray, spec: dict) -> dict[str, np.ndarra
     try:
         eta_d = make_reference(spec["reference"], **spec["params"]).sample(t)
         ok = _eta_d_digest(eta_d) == spec["sha256"]
-    except (KeyError, TypeError, ValueError):
+    except (KeyError, TypeError, ValueError, RecursionError):
         ok = False
     if not ok:
         raise ConfigError(f"{path}: eta_d", spec.get("reference"), "a reference path that "

@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 
 import numpy as np
@@ -519,3 +520,199 @@ def test_a_run_saved_as_the_current_directory_is_replaced_whole(tmp_path, monkey
     monkeypatch.chdir(tmp_path)
     assert sorted(os.listdir(d)) == ["metadata.json", "metrics.json", "trajectory.csv"]
     assert same(Result.load(d), tiny(24)) and sorted(os.listdir(tmp_path)) == ["run"]
+
+
+# ------------------------------------------- the run's hash, unreadable input, full disk
+
+@pytest.fixture(scope="module")
+def simulated():
+    """A short run as simulate writes it: its metadata holds ``run`` and ``config_hash``."""
+    from auv_mujoco import simulate
+
+    return simulate("pd", duration=0.05, dt=0.01)
+
+
+def with_metadata(r: Result, **changes) -> Result:
+    """``r`` with its metadata as JSON reads it back, and ``changes``."""
+    return Result(t=r.t, eta=r.eta, nu=r.nu, eta_d=r.eta_d, tau=r.tau,
+                  metadata={**json.loads(json.dumps(r.metadata)), **changes})
+
+
+def rewrite_metadata(d, change) -> None:
+    """Change metadata.json's metadata with ``change(meta)`` and make its record agree
+    (digest and config_hash), as a careful forger would."""
+    from auv_mujoco.result_files import _metadata_digest
+
+    path = d / "metadata.json"
+    meta = json.loads(path.read_text())
+    record = meta.pop("saved_run")
+    change(meta)
+    record.update(metadata_sha256=_metadata_digest(meta), config_hash=meta["config_hash"])
+    path.write_text(json.dumps({**meta, "saved_run": record}))
+
+
+def test_a_simulated_run_saves_and_loads_with_its_own_hash(tmp_path, simulated):
+    from auv_mujoco.runconfig import RunConfig
+
+    d = simulated.save(tmp_path / "run")
+    loaded = Result.load(d)
+    assert same(loaded, with_metadata(simulated))  # tuples read back as lists
+    assert RunConfig.from_dict(loaded.metadata["run"]).run_key() == loaded.metadata[
+        "config_hash"]
+
+
+def test_save_refuses_a_config_hash_that_is_not_its_runs(tmp_path, simulated):
+    own = simulated.metadata["config_hash"]
+    with pytest.raises(ConfigError, match=r"^Result\.metadata\['config_hash'\]="
+                       r"'deadbeefdeadbeef' is invalid: expected " + repr(own)
+                       + r", the hash of its run \(RunConfig\.from_dict\(metadata\['run'\]\)"
+                       r"\.run_key\(\)\)$"):
+        with_metadata(simulated, config_hash="deadbeefdeadbeef").save(tmp_path / "run")
+    assert os.listdir(tmp_path) == []
+
+
+def test_save_refuses_a_run_that_runconfig_cannot_read(tmp_path, simulated):
+    run = {**simulated.metadata["run"], "controller": "nope"}
+    with pytest.raises(ConfigError, match=r"^Result\.metadata\['run'\]=.* is invalid: "
+                       r"expected a run RunConfig\.from_dict reads \(RunConfig\.controller="
+                       r"'nope' is invalid"):
+        with_metadata(simulated, run=run).save(tmp_path / "run")
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_hand_built_run_without_a_run_is_not_checked_against_one(tmp_path):
+    r = tiny(40, config_hash="0000000000000000")
+    assert same(Result.load(r.save(tmp_path / "run")), r)
+
+
+@pytest.mark.parametrize("change, field", [
+    (lambda meta: meta.update(config_hash="deadbeefdeadbeef"), "config_hash"),
+    (lambda meta: meta["run"].update(controller="nope"), "run"),
+    (lambda meta: meta.update(run=[1, 2]), "run")])
+def test_load_refuses_metadata_whose_hash_is_not_its_runs(tmp_path, simulated, change,
+                                                          field):
+    d = simulated.save(tmp_path / "run", format="csv")  # no Parquet config_hash to differ
+    rewrite_metadata(d, change)
+    with pytest.raises(ConfigError, match=r"^" + re.escape(str(d / "metadata.json"))
+                       + r": metadata\['" + field + r"'\]="):
+        Result.load(d)
+
+
+@pytest.mark.parametrize("text, value", [
+    ("[" * 200000 + "]" * 200000, "'JSON nested too deeply'"),
+    ('{"seed": NaN}', "'not JSON'"), ('{"seed": 1e999}', "'not JSON'"),
+    ('{"seed": -Infinity}', "'not JSON'")])
+def test_load_refuses_unreadable_metadata_json_naming_it(tmp_path, text, value):
+    d = tiny(41).save(tmp_path / "run")
+    (d / "metadata.json").write_text(text)
+    with pytest.raises(ConfigError, match=r"^" + re.escape(str(d / "metadata.json"))
+                       + "=" + re.escape(value) + " is invalid: expected the JSON "
+                       "Result.save wrote"):
+        Result.load(d)
+
+
+@pytest.mark.parametrize("directory", [None, 123, b"/tmp", 1.5, ["run"]])
+def test_a_directory_that_is_no_path_is_refused(tmp_path, directory):
+    expected = re.escape(f"directory={directory!r} is invalid: expected a path: a str or "
+                         "os.PathLike")
+    with pytest.raises(ConfigError, match="^" + expected + "$"):
+        Result.load(directory)
+    with pytest.raises(ConfigError, match="^" + expected + "$"):
+        tiny(43).save(directory)
+
+
+def test_a_damaged_schema_json_in_the_parquet_file_is_refused(tmp_path, monkeypatch):
+    from auv_mujoco import result_files
+
+    monkeypatch.setattr(result_files, "_SCHEMA_KEY", b"auv_mujoco")
+    real = result_files.json.dumps
+    monkeypatch.setattr(result_files.json, "dumps", lambda obj, **kw: (
+        "[" * 200000 + "]" * 200000) if isinstance(obj, dict) and "derived" in obj
+        else real(obj, **kw))
+    d = tiny(44).save(tmp_path / "run")
+    monkeypatch.undo()
+    with pytest.raises(ConfigError, match=r"trajectory\.parquet='schema metadata' is "
+                       "invalid"):
+        Result.load(d)
+
+
+@pytest.mark.parametrize("content, field", [
+    ({1: 2}, "extra['x.json'][1]"), ({"a": {True: 1}}, "extra['x.json']['a'][True]"),
+    ({"a": [None, {2.5: 0}]}, "extra['x.json']['a'][1][2.5]"),
+    ({"a": {1, 2}}, "extra['x.json']['a']"), ({"a": np.float32(1)}, "extra['x.json']['a']")])
+def test_extra_content_that_json_would_coerce_is_refused_before_writing(tmp_path, content,
+                                                                        field):
+    with pytest.raises(ConfigError, match="^" + re.escape(field) + "="):
+        tiny(45).save(tmp_path / "run", extra={"x.json": content})
+    assert os.listdir(tmp_path) == []
+
+
+def test_extra_content_may_hold_nan_as_metrics_do(tmp_path):
+    d = tiny(46).save(tmp_path / "run", extra={"x.json": {"a": [float("nan"), 1]}})
+    assert json.loads((d / "x.json").read_text())["a"][1] == 1 and Result.load(d)
+
+
+def test_a_self_holding_value_is_refused_not_a_recursion_error(tmp_path):
+    loop: list = []
+    loop.append(loop)
+    with pytest.raises(ConfigError, match=r"^extra\['x\.json'\]='a value nested too deeply"):
+        tiny(47).save(tmp_path / "run", extra={"x.json": loop})
+    with pytest.raises(ConfigError, match=r"^Result\.metadata='a value nested too deeply"):
+        with_metadata(tiny(47), loop=loop).save(tmp_path / "run")
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("error, message", [
+    (OSError(28, "No space left on device"), "[Errno 28] No space left on device: '{}'"),
+    (OSError("Error writing bytes to file"), "{}: Error writing bytes to file")])
+@pytest.mark.parametrize("fmt", ["parquet", "csv"])
+def test_a_full_disk_error_names_the_file_being_written(tmp_path, monkeypatch, error,
+                                                        message, fmt):
+    import pyarrow.parquet as pq
+
+    old = tiny(48)
+    d = old.save(tmp_path / "run")
+    before = snapshot(d)
+
+    def full(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(pq if fmt == "parquet" else np, "write_table" if fmt == "parquet"
+                        else "savetxt", full)
+    name = d / TRAJECTORY[fmt]
+    with pytest.raises(OSError) as caught:
+        tiny(49).save(d, format=fmt)
+    assert str(caught.value) == message.format(name)
+    assert caught.value.errno == error.errno
+    assert caught.value.filename == (str(name) if error.errno else None)
+    monkeypatch.undo()
+    assert snapshot(d) == before and same(Result.load(d), old)
+    assert sorted(os.listdir(tmp_path)) == ["run"] and not io.partial_files()
+
+
+def test_a_full_disk_while_writing_a_json_file_names_it(tmp_path, monkeypatch):
+    import builtins
+
+    real = builtins.open
+
+    class Full:
+        def __init__(self, f):
+            self.f = f
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.f.close()
+
+        def write(self, data):
+            raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(builtins, "open", lambda path, mode="r", *a, **k: Full(
+        real(path, mode, *a, **k)) if mode == "wb" and str(path).endswith("metrics.json")
+        else real(path, mode, *a, **k))
+    with pytest.raises(OSError, match=re.escape(
+            f"[Errno 28] No space left on device: '{tmp_path / 'run' / 'metrics.json'}'")):
+        tiny(50).save(tmp_path / "run")
+    monkeypatch.undo()
+    assert os.listdir(tmp_path) == []
