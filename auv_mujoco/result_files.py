@@ -49,17 +49,22 @@ side and nothing of the old run remains. A directory that exists and holds anyth
 else (any entry not a file of the run saved there: another folder, a user's file) is
 refused with a :class:`~auv_mujoco.errors.ConfigError` naming it, and nothing is
 deleted; an empty directory is used. Before anything is written, the metadata is
-checked (a dict, str keys, JSON values, finite numbers, no key ``saved_run``) and so
-are the arrays (finite: a run that diverged is not a result); a bad field is named in
-a ConfigError. An error while writing (or Ctrl-C, or the end of a worker process)
-leaves the old run as it was and removes the temporary.
+checked (a dict, str keys, JSON values, finite numbers, no key ``saved_run``; metadata
+holding ``run`` and ``config_hash``, as :func:`~auv_mujoco.simulate.simulate` writes it,
+only with ``config_hash == RunConfig.from_dict(run).run_key()``), so are the ``extra``
+contents (str keys, JSON values; NaN allowed, as in metrics.json) and the arrays
+(finite: a run that diverged is not a result); a bad field is named in a ConfigError.
+An OSError while writing a file (e.g. a full disk) names the run's file. An error
+while writing (or Ctrl-C, or the end of a worker process) leaves the old run as it was
+and removes the temporary.
 
 **Checked as a unit.** :meth:`Result.load` reads ``metadata.json`` and refuses, with one
 ConfigError naming the file and what failed, a folder whose files do not agree: a file
 missing, of another size or another SHA-256 than recorded (a flipped bit, a truncated
 file, a file from another run), a ``metadata.json`` that is not JSON, not a dict, has
-no record or a malformed one, or whose metadata digest or ``config_hash`` does not
-check, a trajectory file besides the recorded one (or any, for ``"none"``), a Parquet
+no record or a malformed one, holds a non-finite number, or whose metadata digest or
+``config_hash`` does not check (against the record, and against its ``run``), a
+trajectory file besides the recorded one (or any, for ``"none"``), a Parquet
 file whose page checksums, schema metadata, row count or column digests do not agree
 with the record, a CSV whose header, row count or column digests do not. It never
 returns numbers or metadata other than those saved, and no pyarrow, JSON or numpy
