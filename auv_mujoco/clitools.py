@@ -1,14 +1,65 @@
 """What every command line of the package shares: one-line usage errors, values echoed
-shortened, ``--version``."""
+shortened, ``--version``, the one strict reader of numbers (:func:`parse_int`,
+:func:`parse_float`: plain ASCII only, never ``1_0``, `` 3`` or full-width digits) and
+the one reader of configuration files (:func:`read_config_text`: a regular file of at
+most :data:`MAX_CONFIG_BYTES`)."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import re
+import stat
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.versions import package_version
 
-__all__ = ["CommandParser"]
+__all__ = ["MAX_CONFIG_BYTES", "CommandParser", "comma_list", "number", "parse_float", "parse_int",
+           "read_config_text"]
+
+MAX_CONFIG_BYTES = 1 << 20  # 1 MiB: a valid configuration file is a few kB
+_INT = re.compile(r"[+-]?[0-9]+\Z", re.ASCII)
+_FLOAT = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?\Z", re.ASCII)
+_SPECIAL = re.compile(r"[+-]?(inf|infinity|nan)\Z", re.ASCII | re.IGNORECASE)
+
+
+def parse_int(text: str) -> int:
+    """``[+-]?digits`` in ASCII as an int; anything else (``1_0``, `` 3``, ``３``,
+    ``1.0``) a ValueError."""
+    if not isinstance(text, str) or not _INT.match(text):
+        raise ValueError(f"not a plain integer: {text!r}")
+    return int(text)
+
+
+def parse_float(text: str) -> float:
+    """A plain ASCII decimal with an optional exponent (``-1.5e3``, ``.5``), or
+    ``inf``/``nan`` (the callers decide whether those are allowed); anything else
+    (``1_0``, `` 3``, ``０.05``, ``0x10``) a ValueError."""
+    if not isinstance(text, str) or not (_FLOAT.match(text) or _SPECIAL.match(text)):
+        raise ValueError(f"not a plain number: {text!r}")
+    return float(text)
+
+
+def read_config_text(path, option: str = "--config") -> str:
+    """The UTF-8 text of the configuration file ``path``: a regular file of at most
+    :data:`MAX_CONFIG_BYTES` (never a device, a pipe or a directory, which could be
+    read forever); else a ConfigError naming ``option``."""
+    expected = f"a regular UTF-8 TOML file of at most {MAX_CONFIG_BYTES // 1024} KiB"
+    try:
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):
+            raise ConfigError(option, str(path), expected + " (this is not a regular file)")
+        if info.st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(option, str(path), expected + f" (it has {info.st_size} bytes)")
+        with open(path, "rb") as f:
+            data = f.read(MAX_CONFIG_BYTES + 1)
+        if len(data) > MAX_CONFIG_BYTES:  # it grew since stat()
+            raise ConfigError(option, str(path), expected + " (it is larger)")
+        return data.decode("utf-8")
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        if isinstance(exc, ConfigError):
+            raise
+        raise ConfigError(option, str(path), f"{expected} ({exc})") from None
 
 _LONG_QUOTED = re.compile(r"'([^'\n]{60})[^'\n]{20,}'")
 
@@ -27,3 +78,40 @@ class CommandParser(argparse.ArgumentParser):
     def error(self, message: str):
         message = _LONG_QUOTED.sub(lambda m: f"'{m.group(1)}...'", " ".join(message.split()))
         self.exit(2, f"error: {message}\n")
+
+
+def number(kind: str, minimum: float | None = None, *, strict: bool = False,
+           maximum: float | None = None):
+    """An argparse ``type``: a plain int (``kind`` "int", :func:`parse_int`) or finite
+    float (:func:`parse_float`), ``>= minimum`` (``>`` with ``strict``) and ``<=
+    maximum``; a bad value is argparse's one-line error naming the flag."""
+    if maximum is not None:
+        bound = f" from {minimum:g} to {maximum:g}"
+    else:
+        bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
+    name = ("an integer" if kind == "int" else "a finite number") + bound
+    read = parse_int if kind == "int" else parse_float
+
+    def parse(text: str):
+        try:
+            value = read(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}") from None
+        if value != value or value in (float("inf"), float("-inf")) or (
+                minimum is not None and (value < minimum or (strict and value == minimum))) \
+                or (maximum is not None and value > maximum):
+            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}")
+        return value
+
+    return parse
+
+
+def comma_list(text: str) -> tuple[str, ...]:
+    """``a,b`` -> ``("a", "b")`` (items stripped); a ValueError for an empty item
+    (``a,``, ``,``) or one given twice (``a,a``)."""
+    items = tuple(t.strip() for t in text.split(","))
+    if any(not t for t in items):
+        raise ValueError(f"an empty item in {text!r}")
+    if len(set(items)) != len(items):
+        raise ValueError(f"an item given twice in {text!r}")
+    return items

@@ -16,7 +16,8 @@ Example::
 Unknown tables and keys are errors that suggest the closest valid name; values are
 validated by :class:`AUVParams`, :class:`ControllerGains` and :class:`Scenario`, and
 every error names the file, the table and the key (``study.toml: [scenario] seed``) and
-the allowed range. Values nested deeper than :data:`MAX_DEPTH` are refused.
+the allowed range. Values nested deeper than :data:`MAX_DEPTH` are refused; the file
+must be a regular file of at most 1 MiB (:data:`auv_mujoco.clitools.MAX_CONFIG_BYTES`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import difflib
 import tomllib
 from pathlib import Path
 
+from auv_mujoco.clitools import read_config_text
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
@@ -123,10 +125,7 @@ def config_from_dict(data: dict, source: str = "config") -> Config:
 def load_config(path) -> Config:
     """Read and validate a TOML file; errors name the file, the table and the key."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError("--config", str(path), f"a readable UTF-8 TOML file ({exc})") from None
+    text = read_config_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -139,7 +139,7 @@ def test_bad_value_from_the_shell_has_no_traceback():
                           cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
-        "error: argument --duration: expected a number > 0, got '-1'"]
+        "error: argument --duration: expected a finite number > 0, got '-1'"]
 
 
 def _default_sigint():

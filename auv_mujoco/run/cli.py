@@ -10,7 +10,7 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-from auv_mujoco.clitools import CommandParser
+from auv_mujoco.clitools import CommandParser, comma_list, number
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError
@@ -67,36 +67,22 @@ OPTION_OF_FIELD = {
 
 def _number(kind: str, minimum: float | None = None, strict: bool = True,
             maximum: float | None = None):
-    def parse(text: str):
-        try:
-            value = int(text) if kind == "int" else float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {kind_name}, got {text!r}") from None
-        if value != value or value in (float("inf"), float("-inf")):
-            raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-        if minimum is not None and (value < minimum or (strict and value == minimum)):
-            raise argparse.ArgumentTypeError(f"expected {kind_name}, got {text!r}")
-        if maximum is not None and value > maximum:
-            raise argparse.ArgumentTypeError(f"expected {kind_name}, got {text!r}")
-        return value
-
-    if maximum is not None:
-        bound = f" from {minimum:g} to {maximum:g}"
-    else:
-        bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
-    kind_name = ("an integer" if kind == "int" else "a number") + bound
-    return parse
+    return number(kind, minimum, strict=strict, maximum=maximum)
 
 
 def _names(registry, *, allow_none: bool = False):
     choices = ", ".join(registry) + (", none" if allow_none else "")
 
     def parse(text: str) -> tuple[str, ...]:
-        names = tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
+        try:
+            names = comma_list(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a comma list of {choices}, "
+                                             "each once") from None
         if allow_none and names == ("none",):
             return ()
         bad = [n for n in names if n not in registry]
-        if not names or bad:
+        if bad:
             raise argparse.ArgumentTypeError(f"{text!r}: expected a comma list of {choices}")
         return names
 

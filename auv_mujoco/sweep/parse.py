@@ -6,15 +6,16 @@
   and vectors with ``/`` (``500/800``);
 - engine options ``KEY=VALUE``: one number, word or string, never a vector; an option
   named ``*_path`` (``model_path``) is a file path and stays the string as written;
-- typed flag values (:func:`number`): one line naming the flag and the allowed range.
+- typed flag values (:func:`number`, shared with every command line): one line naming
+  the flag and the allowed range; numbers are plain ASCII (never ``1_0`` or `` 3``).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
 
+from auv_mujoco.clitools import comma_list, number, parse_float, parse_int
 from auv_mujoco.errors import ConfigError
 
 __all__ = ["number", "parse_assignment", "parse_floats", "parse_names", "parse_option",
@@ -25,10 +26,11 @@ MAX_SEEDS = 1_000_000  # seeds one list may expand to
 
 
 def _items(flag: str, text: str) -> list[str]:
-    items = [t.strip() for t in text.split(",")]
-    if not items or any(not t for t in items):
-        raise ConfigError(flag, text, "a comma list without empty items")
-    return items
+    try:
+        return list(comma_list(text))
+    except ValueError:
+        raise ConfigError(flag, text, "a comma list without empty or repeated items") \
+            from None
 
 
 def parse_names(flag: str, text: str | None) -> tuple[str, ...] | None:
@@ -39,7 +41,7 @@ def parse_floats(flag: str, text: str | None) -> tuple[float, ...] | None:
     if text is None:
         return None
     try:
-        return tuple(float(t) for t in _items(flag, text))
+        return tuple(parse_float(t) for t in _items(flag, text))
     except ValueError:
         raise ConfigError(flag, text, "a comma list of numbers") from None
 
@@ -51,7 +53,7 @@ def parse_seeds(flag: str, text: str | None) -> tuple[int, ...] | None:
     seeds: list[int] = []
     for item in _items(flag, text):
         try:
-            bounds = [int(p) for p in item.split(":")]
+            bounds = [parse_int(p) for p in item.split(":")]
         except ValueError:
             raise ConfigError(flag, text, "integers and START:STOP ranges, comma separated") \
                 from None
@@ -77,7 +79,7 @@ def parse_scalar(text: str):
     """A number, a word of :data:`WORDS` or the string itself (no vectors)."""
     if text.lower() in WORDS:
         return WORDS[text.lower()]
-    for kind in (int, float):
+    for kind in (parse_int, parse_float):
         try:
             return kind(text)
         except ValueError:
@@ -100,25 +102,6 @@ def parse_option(flag: str, text: str) -> tuple[str, object]:
     if not value:
         raise ConfigError(f"{flag} {key}", value, "a value")
     return key, parse_scalar(value)
-
-
-def number(kind: str, minimum: float | None = None, *, strict: bool = False):
-    """An argparse ``type``: an int or float (``kind``), finite, ``>= minimum`` (``>``
-    with ``strict``); a bad value is argparse's one-line error naming the flag."""
-    bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
-    name = ("an integer" if kind == "int" else "a finite number") + bound
-
-    def parse(text: str):
-        try:
-            value = int(text) if kind == "int" else float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}") from None
-        if not math.isfinite(value) or (minimum is not None and (
-                value < minimum or (strict and value == minimum))):
-            raise argparse.ArgumentTypeError(f"expected {name}, got {text!r}")
-        return value
-
-    return parse
 
 
 def path_text(text: str) -> str:

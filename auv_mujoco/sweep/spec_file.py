@@ -33,6 +33,7 @@ import os
 import tomllib
 from pathlib import Path
 
+from auv_mujoco.clitools import read_config_text
 from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import check_workers
@@ -135,10 +136,7 @@ def load_sweep_file(path) -> tuple[dict, dict]:
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError("--config", path, "a TOML file path")
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError("--config", str(path), f"a readable UTF-8 TOML file ({exc})") from None
+    text = read_config_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

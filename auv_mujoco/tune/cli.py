@@ -27,9 +27,8 @@ import argparse
 import os
 import sys
 import tomllib
-from pathlib import Path
 
-from auv_mujoco.clitools import CommandParser
+from auv_mujoco.clitools import CommandParser, parse_float, read_config_text
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.streams import guarded_command
@@ -119,9 +118,7 @@ _FILE_KEYS = {f for f in TuneSpec.__dataclass_fields__}
 
 def _load_file(path: str) -> dict:
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError("--config", path, f"a readable UTF-8 TOML file ({exc})") from None
+        data = tomllib.loads(read_config_text(path))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("--config", path, f"valid TOML ({exc})") from None
     except RecursionError:
@@ -156,8 +153,8 @@ def _ranges(texts: list[str]) -> dict:
             raise ConfigError("--range", text, "NAME=LO:HI[:log|linear]")
         parts = [v.strip() for v in value.split(":")]
         try:
-            bounds = [float(parts[0]), float(parts[1])] + parts[2:] if len(parts) >= 2 \
-                else parts
+            bounds = [parse_float(parts[0]), parse_float(parts[1])] + parts[2:] \
+                if len(parts) >= 2 else parts
         except ValueError:
             raise ConfigError(f"--range {name}", value, "LO:HI numbers, e.g. 100:5000") \
                 from None
