@@ -43,7 +43,10 @@ class ControllerPolicy:
     """
 
     def __init__(self, env, controller: str | Controller = "hybrid", *,
-                 params: AUVParams | None = None, gains: ControllerGains | None = None):
+                 params: AUVParams | None = None, gains: ControllerGains | None = None,
+                 **unknown):
+        if unknown:
+            _refuse_keyword(*next(iter(unknown.items())))
         self.task = env.task
         self.dt = env.control_timestep()
         if params is not None and not isinstance(params, AUVParams):
@@ -60,6 +63,8 @@ class ControllerPolicy:
                               "registered controller name to use these)")
         if gains is not None and isinstance(controller, str):
             _check_gains(controller, gains, len(self.task.limits.names))
+        if params is not None and isinstance(controller, str):
+            _check_params(controller, params)
         if isinstance(controller, str):
             controller = make_controller(
                 controller, AUVParams() if params is None else params,
@@ -105,6 +110,55 @@ class ControllerPolicy:
             return np.array([pose[0], pose[1], psi]), nu
         return np.array([pose[0], pose[1], pose[4], math.atan2(pose[5], pose[6]),
                          math.atan2(pose[7], pose[8]), psi]), nu
+
+
+_KEYWORDS = ("controller", "params", "gains")
+
+
+def _refuse_keyword(name: str, value) -> None:
+    """An unknown keyword of :class:`ControllerPolicy`: a ConfigError naming it and the
+    closest keyword (or the dataclass that holds a field of that name)."""
+    from auv_mujoco.validation import closest_name
+
+    expected = "a keyword of ControllerPolicy: " + ", ".join(_KEYWORDS)
+    if name in ControllerGains.field_names():
+        expected += f" ({name} is a gain: gains=ControllerGains({name}=...))"
+    elif name in AUVParams.__dataclass_fields__:
+        expected += f" ({name} is a model parameter: params=AUVParams({name}=...))"
+    else:
+        close = closest_name(name, _KEYWORDS)
+        if close:
+            expected += f" (did you mean {close!r}?)"
+    raise ConfigError(name, value, expected)
+
+
+def _check_params(controller: str, params: AUVParams) -> None:
+    """Nominal-model fields that differ from the defaults and that this controller's
+    model does not read are refused: the PD reads no model; the others' planar model
+    reads only Table 1 (:data:`auv_mujoco.vehicles.planar.TABLE1`)."""
+    from auv_mujoco.controllers import CONTROLLERS
+    from auv_mujoco.vehicles.planar import TABLE1
+
+    entry = CONTROLLERS.lookup(controller)  # an unknown name: its own error first
+    default = AUVParams()
+    for name in AUVParams.__dataclass_fields__:
+        value = getattr(params, name)
+        if _same(value, getattr(default, name)):
+            continue
+        if not entry.uses_model:
+            raise ConfigError(f"params.{name}", value, f"the default: the {controller} "
+                              "reads no nominal model, so it would have no effect")
+        if name not in TABLE1:
+            raise ConfigError(f"params.{name}", value, f"the default: the {controller}'s "
+                              "model reads only Table 1 (" + ", ".join(TABLE1)
+                              + "), so it would have no effect")
+
+
+def _same(a, b) -> bool:
+    try:
+        return bool(np.all(np.asarray(a) == np.asarray(b)))
+    except (TypeError, ValueError):
+        return a == b
 
 
 def _check_gains(controller: str, gains: ControllerGains, dof: int) -> None:

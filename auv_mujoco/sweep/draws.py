@@ -16,6 +16,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
+from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import check_finite, check_int, check_range
 
 __all__ = ["Draw", "RandomDraws"]
@@ -56,6 +57,11 @@ class RandomDraws:
         hi = check_finite(p + "noise[1]", noise[1])
         if hi < lo:
             raise ConfigError(p + "noise[1]", noise[1], f">= noise[0] ({lo:g})")
+        for i, end in enumerate((lo, hi)):  # every draw lies in [lo, hi]: both ends run
+            try:
+                Scenario(noise_std=end)
+            except ConfigError as exc:
+                raise ConfigError(p + f"noise[{i}]", end, exc.expected) from None
         set_(self, "noise", (lo, hi))
         if isinstance(self.perturb, dict):
             items = list(self.perturb.items())

@@ -228,6 +228,9 @@ def _tune(args) -> int:
 
     try:
         spec = spec_from_args(args)
+        if spec.storage is not None:  # identified before --out is created
+            with quiet_optuna(), storage_errors(spec.storage_url):
+                open_storage(spec.storage_url)
         lock = claim_directory(spec.out, "--out", reuse=True)
     except (AUVError, OSError) as exc:
         return _error(exc, 2)

@@ -145,6 +145,26 @@ class TuneSpec:
         set_(self, "out", Path(self.out))
         if not isinstance(self.confirm, bool):
             raise ConfigError("confirm", self.confirm, "true or false")
+        self._check_scenarios()
+
+    def _check_scenarios(self) -> None:
+        """Every run of a trial, built with the paper's gains, is checked as
+        :func:`auv_mujoco.simulate` would check it: an option no run acts on (a
+        perturbation of a parameter the planar plant does not read, a seed with no
+        noise) is a ConfigError naming this spec's field, before any trial."""
+        from auv_mujoco.runconfig import RunConfig
+
+        fields = {"seed": ("seeds", self.seeds), "noise_std": ("noise", self.noise)}
+        for kwargs in self.scenarios():
+            try:
+                RunConfig.from_options(self.family, self.engine, **kwargs)
+            except ConfigError as exc:
+                name = exc.field.removeprefix("RunConfig.")
+                if name.startswith("plant_perturbation."):
+                    field, value = "perturb." + name.split(".", 1)[1], exc.value
+                else:
+                    field, value = fields.get(name, (exc.field, exc.value))
+                raise ConfigError(field, value, exc.expected) from None
 
     @property
     def space(self) -> SearchSpace:
