@@ -10,7 +10,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from auv_mujoco import suite
-from auv_mujoco.clitools import MAX_CONFIG_BYTES, parse_float, parse_int
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.run import execute as execute_module
@@ -90,6 +89,8 @@ def test_tune_refuses_coerced_numbers(argv, shown, tmp_path, capsys, no_runs):
 def test_numbers_are_plain_ascii(text):
     """What parse_int/parse_float accept is exactly what a plain ASCII number is; the
     value is Python's own reading of it."""
+    from auv_mujoco.clitools import parse_float, parse_int
+
     ascii_digits = set("0123456789")
     body = text[1:] if text[:1] in "+-" else text
     plain_int = bool(body) and set(body) <= ascii_digits
@@ -114,10 +115,11 @@ def test_config_must_be_a_small_regular_file(main, extra, tmp_path, capsys, no_r
     assert _one_line(capsys).startswith(
         "error: --config='/dev/zero' is invalid: expected a regular UTF-8 TOML file of at "
         "most 1024 KiB (this is not a regular file)")
+    limit = 1 << 20  # the documented 1 MiB
     big = tmp_path / "big.toml"
-    big.write_text("#" * (MAX_CONFIG_BYTES + 1))
+    big.write_text("#" * (limit + 1))
     assert main([*extra, "--config", str(big), "--out", str(tmp_path / "o")]) == 2
-    assert f"(it has {MAX_CONFIG_BYTES + 1} bytes)" in _one_line(capsys)
+    assert f"(it has {limit + 1} bytes)" in _one_line(capsys)
 
 
 # --- the tuner's scenarios ------------------------------------------------------------
