@@ -220,6 +220,18 @@ def _error(exc: BaseException, status: int) -> int:
     return status
 
 
+def _new_file_in_out(spec) -> bool:
+    """Whether the storage is a local file inside an ``--out`` that does not exist yet."""
+    from auv_mujoco.tune.journal import journal_path
+    from auv_mujoco.tune.storage import sqlite_path
+
+    local = journal_path(spec.storage_url) or sqlite_path(spec.storage_url)
+    if local is None or spec.out.exists():
+        return False
+    out = spec.out.resolve()
+    return local.resolve().parent == out or out in local.resolve().parents
+
+
 def _tune(args) -> int:
     from auv_mujoco.outputs import claim_directory
     from auv_mujoco.tune.driver import load_or_create, quiet_optuna, run_study, stored_study
@@ -228,7 +240,9 @@ def _tune(args) -> int:
 
     try:
         spec = spec_from_args(args)
-        if spec.storage is not None:  # identified before --out is created
+        if spec.storage is not None and not _new_file_in_out(spec):
+            # identified before --out is created (a file in the --out a new job creates
+            # cannot exist yet: it is opened once --out is there)
             with quiet_optuna(), storage_errors(spec.storage_url):
                 open_storage(spec.storage_url)
         lock = claim_directory(spec.out, "--out", reuse=True)

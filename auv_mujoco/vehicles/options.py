@@ -151,7 +151,7 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
             out.append(Inactive(name, value, f"{name} acts on the {' or '.join(elsewhere)} "
                                 f"vehicle only, and this run's vehicle is {vehicle.name!r}"))
     out += _current_fields(current)
-    random_current = current is not None and getattr(current, "std", 0.0) > 0 and (
+    random_current = current is not None and current.std > 0 and (
         n_steps is None or n_steps > 1)
     if seed != 0 and noise_std == 0 and not random_current:
         out.append(Inactive("seed", seed, "the seed draws the disturbance and a Gauss-Markov "
