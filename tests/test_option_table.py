@@ -30,7 +30,7 @@ from auv_mujoco.vehicles.options import GAIN_MODES, inactive_options
 EXCITED = {3: {"eta0": (0.0, 0.0, 0.4), "nu0": (0.0, 0.0, -0.1)},
            6: {"eta0": (0.0, 0.0, 0.1, 0.1, 0.05, 0.4),
                "nu0": (0.0, 0.0, 0.02, 0.03, -0.02, -0.1)}}
-SHORT = {"duration": 0.2, "dt": 0.01, "noise_std": 1.0}
+SHORT = {"duration": 0.2, "dt": 0.01, "noise_std": 1.0, "compiled": False}  # no kernel to compile
 # Each gate both ways: the defaults (sign, yaw free, attitude PD), then the others.
 MODES = [{}, {"switching": "sat", "yaw": "hold", "attitude": "restoring"}]
 
@@ -155,9 +155,9 @@ def test_the_seed_acts_only_when_something_random_is_drawn():
     with pytest.raises(ConfigError, match=r"^seed=3 is invalid"):  # a steady current
         simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=3, current={"speed": 0.1})
     a = simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=0,
-                 current={"speed": 0.1, "std": 0.05})
+                 current={"speed": 0.1, "std": 0.05}, compiled=False)
     b = simulate("pd", duration=0.05, dt=0.01, noise_std=0.0, seed=3,
-                 current={"speed": 0.1, "std": 0.05})
+                 current={"speed": 0.1, "std": 0.05}, compiled=False)
     assert not _same(a, b)
 
 
@@ -216,8 +216,8 @@ def test_the_vehicles_are_values_and_vehicle_is_the_alias_of_dof():
     assert FREE.planar_slots == (0, 1, 5)
     assert PLANAR.eta_names == ("x", "y", "psi") and FREE.tau_names[2] == "Z"
     assert vehicle_named("free") is FREE and vehicle_of_dof(3) is PLANAR
-    a = simulate("hybrid", duration=0.05, dt=0.01, vehicle="free")
-    b = simulate("hybrid", duration=0.05, dt=0.01, dof=6)
+    a = simulate("hybrid", duration=0.05, dt=0.01, vehicle="free", compiled=False)
+    b = simulate("hybrid", duration=0.05, dt=0.01, dof=6, compiled=False)
     assert a.eta.shape == (6, 6) and _same(a, b)
     assert a.metadata["config_hash"] == b.metadata["config_hash"]
     with pytest.raises(ConfigError, match=r"^vehicle='boat' is invalid: expected one of "
@@ -305,7 +305,7 @@ def test_runconfig_accepts_exactly_what_the_scenario_accepts(field, value):
 
 
 def test_metrics_refuse_a_window_outside_the_run():
-    result = simulate("pd", duration=1.0, dt=0.01)
+    result = simulate("pd", duration=1.0, dt=0.01, compiled=False)
     for t_from in (1.5, 1.0, -0.1, math.nan, math.inf):
         with pytest.raises(ConfigError, match=r"^t_from="):
             result.metrics(t_from=t_from)
@@ -437,8 +437,8 @@ def test_odd_api_inputs_are_one_package_error(kwargs, line):
     with pytest.raises(ConfigError) as info:
         simulate("hybrid", **{"duration": 0.05, "dt": 0.01, **kwargs})
     assert str(info.value) == line
-    assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=4).metadata["gains"][
-        "memory_window"] == 4
+    assert simulate("hybrid", duration=0.05, dt=0.01, memory_window=4,
+                    compiled=False).metadata["gains"]["memory_window"] == 4
 
 
 _GAIN_VALUES = {name: [_changed(name, getattr(ControllerGains(), name)),
@@ -544,10 +544,10 @@ def test_one_run_one_hash_across_spellings_of_engine_options_and_starts():
     # a run with a hull is rerun from its own record, to the same hash
     run = RunConfig.from_options("pd", "mujoco", hydrodynamics="fluid", duration=0.05,
                                  dt=0.01, fluid_hull=FluidHull(semi_axes=(0.7, 0.25, 0.25)))
-    result = simulate(run)
+    result = simulate(run, compiled=False)
     again = RunConfig.from_dict(json.loads(json.dumps(result.metadata["run"])))
     assert again.run_key() == result.metadata["config_hash"] == run.run_key()
-    assert _same(simulate(again), result)
+    assert _same(simulate(again, compiled=False), result)
     for options, line in (({"integrator": "rk4"}, "RunConfig.engine_options.integrator='rk4'"),
                           ({"hydrodynamics": "Fluid"},
                            "RunConfig.engine_options.hydrodynamics='Fluid'"),
