@@ -83,7 +83,6 @@ import dataclasses
 import hashlib
 import io as _bytes_io
 import json
-import math
 import os
 import re
 from collections.abc import Mapping
@@ -93,6 +92,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import atomic_directory, json_text, naming
+from auv_mujoco.jsonvalues import check_json, finite_float, refuse_constant
 from auv_mujoco.result import (
     COLUMNS,
     DOFS,
@@ -247,37 +247,7 @@ def _check_metadata(meta) -> None:
         raise ConfigError(f"Result.metadata[{RECORD_KEY!r}]", meta[RECORD_KEY],
                           "no such key: metadata.json keeps it for the record of the saved "
                           "files")
-    _check_json(meta, "Result.metadata")
-
-
-def _check_json(value, where: str, *, finite: bool = True) -> None:
-    """``value`` is JSON as it will be read back: str keys, JSON values (``finite``:
-    finite numbers only); a value nested too deeply to write, or holding itself, is
-    refused too."""
-    try:
-        _check_json_value(value, where, finite)
-    except RecursionError:
-        raise ConfigError(where, "a value nested too deeply or holding itself",
-                          "JSON a few hundred levels deep at most") from None
-
-
-def _check_json_value(value, where: str, finite: bool) -> None:
-    if isinstance(value, float):
-        if finite and not math.isfinite(value):
-            raise ConfigError(where, value, "a finite number (JSON has no NaN or infinity)")
-    elif value is None or isinstance(value, (str, int)):
-        return
-    elif isinstance(value, dict):
-        for key, item in value.items():
-            if not isinstance(key, str):
-                raise ConfigError(f"{where}[{key!r}]", key, "a str key (JSON)")
-            _check_json_value(item, f"{where}[{key!r}]", finite)
-    elif isinstance(value, (list, tuple)):
-        for i, item in enumerate(value):
-            _check_json_value(item, f"{where}[{i}]", finite)
-    else:
-        raise ConfigError(where, value, "a JSON value: a str, int, " + (
-            "finite " if finite else "") + "float, bool, None, list or dict")
+    check_json(meta, "Result.metadata")
 
 
 def _check_run_key(meta: dict, where: str) -> None:
@@ -311,7 +281,7 @@ def _check_extra(extra: dict) -> None:
                 or name in RUN_FILES):
             raise ConfigError("extra", name, "a plain file name other than "
                               + ", ".join(RUN_FILES))
-        _check_json(obj, f"extra[{name!r}]", finite=False)
+        check_json(obj, f"extra[{name!r}]", finite=False)
 
 
 def _extra_text(name: str, obj) -> str:
@@ -468,8 +438,8 @@ def _read_metadata(path: Path) -> dict:
     except OSError as exc:
         raise ConfigError(str(path), "unreadable", f"a readable file ({exc.strerror})") from None
     try:
-        meta = json.loads(data.decode("utf-8"), parse_constant=_no_constant,
-                          parse_float=_finite_float)
+        meta = json.loads(data.decode("utf-8"), parse_constant=refuse_constant,
+                          parse_float=finite_float)
     except (UnicodeDecodeError, ValueError) as exc:
         raise ConfigError(str(path), "not JSON", f"the JSON Result.save wrote ({exc})") from None
     except RecursionError:
@@ -480,17 +450,6 @@ def _read_metadata(path: Path) -> dict:
     if RECORD_KEY not in meta:
         raise ConfigError(str(path), f"no {RECORD_KEY} record", _SAVED_BEFORE)
     return meta
-
-
-def _no_constant(name: str):
-    raise ValueError(f"{name}: the metadata holds finite numbers only")
-
-
-def _finite_float(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise ValueError(f"{text}: the metadata holds finite numbers only")
-    return value
 
 
 def _loaded_digest(path: Path, meta: dict) -> str:

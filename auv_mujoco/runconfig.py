@@ -21,18 +21,17 @@ from __future__ import annotations
 import dataclasses
 import functools
 from pathlib import Path
-from typing import NamedTuple
 
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.keywords import RunParts, resolve, split_options, unknown_option
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import (
     check_finite,
     check_int,
     check_nesting,
-    check_path,
     closest_name,
     shown,
 )
@@ -176,7 +175,7 @@ class RunConfig:
         for key, value in options.items():
             if key not in engine.options:
                 raise ConfigError(f"{p}engine_options.{key}", value,
-                                  _unknown_option(key, self.engine, (), engine.options))
+                                  unknown_option(key, self.engine, (), engine.options))
         if options and hasattr(engine, "check_options"):
             try:
                 engine.check_options(options)
@@ -431,85 +430,6 @@ def _check_active(config: RunConfig, scenario, gains) -> None:
                                      for f in dataclasses.fields(config)}, scenario, gains)
     if found:
         raise found[0].error()
-
-
-def split_options(options: dict) -> tuple[dict, dict, dict]:
-    """Route keyword options to (gains, scenario, engine) by field name."""
-    gains, scenario, engine = {}, {}, {}
-    g_names, s_names = set(ControllerGains.field_names()), set(Scenario.field_names())
-    for key, value in options.items():
-        (gains if key in g_names else scenario if key in s_names else engine)[key] = value
-    return gains, scenario, engine
-
-
-def _unknown_option(key: str, engine: str, known, engine_options) -> str:
-    """What an unknown keyword should have been: the closest name, or the engine that
-    has such an option."""
-    owners = [name for name in ENGINES if key in ENGINES.lookup(name).options]
-    if owners:
-        return f"an option of engine {owners[0]!r}, not of {engine!r}"
-    text = (f"a ControllerGains field, a Scenario field or an option of engine {engine!r} "
-            f"({', '.join(engine_options) or 'none'})")
-    close = closest_name(key, (*known, *engine_options))
-    return text + (f"; did you mean {close!r}?" if close else "")
-
-
-def _check_arguments(engine, params, gains, options: dict) -> None:
-    """Types a run needs before anything is built (values: the dataclasses)."""
-    if not isinstance(engine, str):
-        raise ConfigError("engine", engine, "one of " + ", ".join(map(repr, ENGINES)))
-    if params is not None and not isinstance(params, AUVParams):
-        raise ConfigError("params", params, "None or an AUVParams, e.g. AUVParams(mass=200.0)")
-    if gains is not None and not isinstance(gains, ControllerGains):
-        raise ConfigError("gains", gains,
-                          "None or a ControllerGains, e.g. ControllerGains(alpha=5.0)")
-    known = (*ControllerGains.field_names(), *Scenario.field_names())
-    engine_options = ENGINES.lookup(engine).options
-    for key, value in options.items():
-        if key not in known and key not in engine_options:
-            raise ConfigError(key, value, _unknown_option(key, engine, known, engine_options))
-        if key.endswith("_path") and value is not None:
-            check_path(key, value)
-
-
-class RunParts(NamedTuple):
-    """A run's validated objects: what :func:`auv_mujoco.simulate` builds the loop from."""
-
-    scenario: Scenario
-    params: AUVParams
-    gains: ControllerGains
-    engine_options: dict
-
-
-def resolve(engine: str = "analytic", *, duration: float = 100.0, dt: float = 1e-3,
-            seed: int = 0, noise_std: float = 0.1, params: AUVParams | None = None,
-            gains: ControllerGains | None = None, **options) -> RunParts:
-    """Check and group :func:`auv_mujoco.simulate`'s keywords (everything but the
-    controller): each option is a ControllerGains field, a Scenario field or an option
-    of ``engine``, else a ConfigError naming it with the closest valid name.
-    ``vehicle="planar"|"free"`` names the vehicle (``dof=3|6`` is its alias; both
-    given must agree)."""
-    if "vehicle" in options:
-        options = _vehicle_alias(options)
-    _check_arguments(engine, params, gains, options)
-    g_opts, s_opts, e_opts = split_options(options)
-    scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
-    params = AUVParams() if params is None else params
-    gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
-    return RunParts(scenario, params, gains, e_opts)
-
-
-def _vehicle_alias(options: dict) -> dict:
-    """``vehicle=NAME`` as the ``dof`` it selects."""
-    from auv_mujoco.vehicles import vehicle_named
-
-    options = dict(options)
-    chosen = vehicle_named(options.pop("vehicle"))
-    if "dof" in options and options["dof"] != chosen.dof:
-        raise ConfigError("dof", options["dof"], f"{chosen.dof} for vehicle={chosen.name!r} "
-                          "(dof is the vehicle's alias: give one of them)")
-    options["dof"] = chosen.dof
-    return options
 
 
 @functools.cache

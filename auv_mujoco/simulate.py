@@ -15,12 +15,13 @@ from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.current import current_sequence
 from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.keywords import resolve, split_options
 from auv_mujoco.memory import check_run_memory
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
-from auv_mujoco.runconfig import CALLABLE_PREFIX, RunConfig, resolve, split_options
+from auv_mujoco.runconfig import CALLABLE_PREFIX, RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import closest_name
 from auv_mujoco.versions import versions
