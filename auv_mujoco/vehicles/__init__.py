@@ -19,7 +19,7 @@ from auv_mujoco.vehicles.free import FREE
 from auv_mujoco.vehicles.planar import PLANAR
 
 __all__ = ["ETA_NAMES", "FREE", "NU_NAMES", "PLANAR", "TAU_NAMES", "VEHICLES", "Vehicle",
-           "vehicle_named", "vehicle_of_dof"]
+           "vehicle_named", "vehicle_of", "vehicle_of_dof"]
 
 VEHICLES = {v.name: v for v in (PLANAR, FREE)}
 
@@ -39,3 +39,15 @@ def vehicle_of_dof(dof: int) -> Vehicle:
         if v.dof == dof:
             return v
     raise ConfigError("dof", dof, " or ".join(f"{v.dof} ({v.name})" for v in VEHICLES.values()))
+
+
+def vehicle_of(thing) -> Vehicle:
+    """The vehicle of a run description: a :class:`Vehicle`, a name, or anything with a
+    ``vehicle`` attribute (its name or value, as a Scenario holds it) or else a ``dof``
+    attribute (3 or 6, the alias). Every layer asks this instead of testing ``dof``."""
+    if isinstance(thing, (Vehicle, str)):
+        return vehicle_named(thing)
+    named = getattr(thing, "vehicle", None)
+    if named is not None:
+        return vehicle_named(named)
+    return vehicle_of_dof(getattr(thing, "dof"))
