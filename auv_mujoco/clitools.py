@@ -1,8 +1,8 @@
 """What every command line of the package shares: one-line usage errors, values echoed
 shortened, ``--version``, the one strict reader of numbers (:func:`parse_int`,
 :func:`parse_float`: plain ASCII only, never ``1_0``, `` 3`` or full-width digits) and
-the one reader of configuration files (:func:`read_config_text`: a regular file of at
-most :data:`MAX_CONFIG_BYTES`)."""
+the one reader of configuration files (:func:`read_toml`: the TOML document of a
+regular file of at most :data:`MAX_CONFIG_BYTES`, :func:`read_config_text` its text)."""
 
 from __future__ import annotations
 
@@ -10,12 +10,13 @@ import argparse
 import os
 import re
 import stat
+import tomllib
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.versions import package_version
 
 __all__ = ["MAX_CONFIG_BYTES", "CommandParser", "comma_list", "number", "parse_float", "parse_int",
-           "read_config_text"]
+           "read_config_text", "read_toml"]
 
 MAX_CONFIG_BYTES = 1 << 20  # 1 MiB: a valid configuration file is a few kB
 _INT = re.compile(r"[+-]?[0-9]+\Z", re.ASCII)
@@ -60,6 +61,25 @@ def read_config_text(path, option: str = "--config") -> str:
         if isinstance(exc, ConfigError):
             raise
         raise ConfigError(option, str(path), f"{expected} ({exc})") from None
+
+
+def read_toml(path, option: str = "--config") -> dict:
+    """The parsed TOML document of the configuration file ``path`` (read as
+    :func:`read_config_text` reads it), for the run's, the sweep's and the tuner's
+    files alike; else one ConfigError: naming ``option`` for a file that cannot be read
+    or is not TOML (tomllib's message gives the line and column), naming the file for
+    tables and arrays nested deeper than the parser can follow. Each caller then checks
+    its own tables (each value at most :data:`~auv_mujoco.validation.MAX_NESTING` deep)."""
+    from auv_mujoco.validation import MAX_NESTING
+
+    text = read_config_text(path, option)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(option, str(path), f"valid TOML ({exc})") from None
+    except RecursionError:  # tomllib recurses once per nested inline table or array
+        raise ConfigError(f"{path}: nesting", f"<TOML nested deeper than {MAX_NESTING}>",
+                          f"tables and arrays nested at most {MAX_NESTING} deep") from None
 
 _LONG_QUOTED = re.compile(r"'([^'\n]{60})[^'\n]{20,}'")
 

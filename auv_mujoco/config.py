@@ -24,10 +24,8 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import tomllib
-from pathlib import Path
 
-from auv_mujoco.clitools import read_config_text
+from auv_mujoco.clitools import read_toml
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
@@ -124,13 +122,4 @@ def config_from_dict(data: dict, source: str = "config") -> Config:
 
 def load_config(path) -> Config:
     """Read and validate a TOML file; errors name the file, the table and the key."""
-    path = Path(path)
-    text = read_config_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
-    except RecursionError:  # the parser recurses once per nested inline table or array
-        raise ConfigError(f"{path}: nesting", f"<TOML nested deeper than {MAX_DEPTH}>",
-                          f"tables and arrays nested at most {MAX_DEPTH} deep") from None
-    return config_from_dict(data, source=str(path))
+    return config_from_dict(read_toml(path), source=str(path))

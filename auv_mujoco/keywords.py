@@ -5,7 +5,9 @@ Every keyword of :func:`auv_mujoco.simulate` but the controller is a
 :class:`~auv_mujoco.scenario.Scenario` field or an option of the chosen engine
 (:func:`split_options`); :func:`resolve` checks their names and types (an unknown one
 names the closest valid name, or the engine that has it) and builds the run's objects
-(:class:`RunParts`). ``vehicle=`` names the vehicle, ``dof=`` is its alias.
+(:class:`RunParts`). ``vehicle=`` (a Scenario field) names the vehicle, ``dof=`` is
+its alias; without ``params`` the run's nominal parameters are the vehicle's
+``defaults``.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import check_path, closest_name
+from auv_mujoco.vehicles import vehicle_named
 
 __all__ = ["RunParts", "resolve", "split_options", "unknown_option"]
 
@@ -76,26 +79,12 @@ def resolve(engine: str = "analytic", *, duration: float = 100.0, dt: float = 1e
     """Check and group :func:`auv_mujoco.simulate`'s keywords (everything but the
     controller): each option is a ControllerGains field, a Scenario field or an option
     of ``engine``, else a ConfigError naming it with the closest valid name.
-    ``vehicle="planar"|"free"`` names the vehicle (``dof=3|6`` is its alias; both
-    given must agree)."""
-    if "vehicle" in options:
-        options = _vehicle_alias(options)
+    ``vehicle`` names a registered vehicle (``dof=3|6`` is the alias of the planar and
+    the free one; both given must agree); ``params`` None: the vehicle's ``defaults``."""
     _check_arguments(engine, params, gains, options)
     g_opts, s_opts, e_opts = split_options(options)
     scenario = Scenario(duration=duration, dt=dt, seed=seed, noise_std=noise_std, **s_opts)
-    params = AUVParams() if params is None else params
+    params = vehicle_named(scenario.vehicle).defaults if params is None else params
     gains = (ControllerGains() if gains is None else gains).replace(**g_opts)
     return RunParts(scenario, params, gains, e_opts)
 
-
-def _vehicle_alias(options: dict) -> dict:
-    """``vehicle=NAME`` as the ``dof`` it selects."""
-    from auv_mujoco.vehicles import vehicle_named
-
-    options = dict(options)
-    chosen = vehicle_named(options.pop("vehicle"))
-    if "dof" in options and options["dof"] != chosen.dof:
-        raise ConfigError("dof", options["dof"], f"{chosen.dof} for vehicle={chosen.name!r} "
-                          "(dof is the vehicle's alias: give one of them)")
-    options["dof"] = chosen.dof
-    return options

@@ -7,8 +7,10 @@ by :meth:`RunConfig.key`) and the tuner. A :class:`RunConfig` holds everything
 normalised, hashable, JSON-able form: ``controller`` and ``engine`` names,
 ``duration`` and ``dt`` [s], disturbance ``seed`` and ``noise_std`` sigma [N, N, N m]
 (Eq. 33), the plant's relative parameter changes ``perturbation`` (Eq. 8; the
-controller keeps the nominal parameters), overrides of the nominal ``vehicle``
-(Table 1 fields), of the controller ``gains``, of further ``scenario`` fields and of
+controller keeps the nominal parameters), overrides of the nominal parameters
+``vehicle`` (Table 1 fields, changes of the run's vehicle's ``defaults``), of the
+controller ``gains``, of further ``scenario`` fields (the vehicle itself is
+``scenario.vehicle``, its name; absent for the planar vehicle) and of
 ``engine_options``, and the start ``t_from`` [s] of the steady-state window in which
 the metrics are taken. Only values that differ from the defaults are stored (a
 default value and no value are the same run). :meth:`run_key` hashes the run itself;
@@ -27,7 +29,7 @@ from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.keywords import RunParts, resolve, split_options, unknown_option
 from auv_mujoco.params import AUVParams
-from auv_mujoco.scenario import Scenario
+from auv_mujoco.scenario import Scenario, chosen_vehicle
 from auv_mujoco.validation import (
     check_finite,
     check_int,
@@ -35,10 +37,12 @@ from auv_mujoco.validation import (
     closest_name,
     shown,
 )
+from auv_mujoco.vehicles import dof_alias, vehicle_named
 from auv_mujoco.versions import config_hash
 
 __all__ = ["CALLABLE_PREFIX", "SCHEMA", "RunConfig", "RunParts", "checked_pairs", "freeze",
-           "given_options", "inactive_of", "pairs", "resolve", "split_options"]
+           "given_options", "hashed_form", "inactive_of", "pairs", "resolve",
+           "split_options"]
 
 SCHEMA = 1  # bump when the meaning of a stored record changes: it enters every key
 
@@ -151,9 +155,16 @@ class RunConfig:
         """The run's validated objects (Scenario, AUVParams, ControllerGains, engine
         options), each field's error named as a RunConfig field."""
         p = "RunConfig."
+        top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
+        scenario_fields = [n for n in Scenario.field_names() if n not in top]
+        overrides = _known(p + "vehicle", dict(self.vehicle), AUVParams.field_names())
+        extra = _known(p + "scenario", dict(self.scenario), scenario_fields)
         try:
-            vehicle = AUVParams(**_known(p + "vehicle", dict(self.vehicle),
-                                         AUVParams.field_names()))
+            nominal = chosen_vehicle(extra.get("vehicle"), extra.get("dof"), p).defaults
+        except ConfigError as exc:  # RunConfig.vehicle is the Table 1 overrides
+            raise _renamed(exc, p + "vehicle", p + "scenario.vehicle") from None
+        try:
+            vehicle = dataclasses.replace(nominal, **overrides)
         except ConfigError as exc:
             raise _renamed(exc, "AUVParams.", p + "vehicle.") from None
         try:
@@ -161,9 +172,6 @@ class RunConfig:
                                              ControllerGains.field_names()))
         except ConfigError as exc:
             raise _renamed(exc, "ControllerGains.", p + "gains.") from None
-        top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
-        scenario_fields = [n for n in Scenario.field_names() if n not in top]
-        extra = _known(p + "scenario", dict(self.scenario), scenario_fields)
         try:
             scenario = Scenario(duration=self.duration, dt=self.dt, seed=self.seed,
                                 noise_std=self.noise_std,
@@ -210,13 +218,14 @@ class RunConfig:
 
     def key(self) -> str:
         """:func:`auv_mujoco.versions.config_hash` (SHA-256 prefix of the canonical JSON)
-        of the schema version and the configuration (the sweep's record key)."""
-        return config_hash({"schema": SCHEMA, "config": self.to_dict()})
+        of the schema version and the configuration (the sweep's record key; the
+        vehicle spelled as in :func:`hashed_form`)."""
+        return config_hash({"schema": SCHEMA, "config": hashed_form(self.to_dict())})
 
     def run_key(self) -> str:
         """The hash of the run alone (everything but the metrics window ``t_from``):
         the ``config_hash`` in every saved run's metadata."""
-        config = self.to_dict()
+        config = hashed_form(self.to_dict())
         del config["t_from"]
         return config_hash({"run": config})
 
@@ -261,13 +270,29 @@ class RunConfig:
 
     def simulate_kwargs(self) -> dict:
         """Keyword arguments of :func:`auv_mujoco.simulate` for this run."""
+        nominal = vehicle_named(dict(self.scenario).get("vehicle", "planar")).defaults
         kwargs = {"duration": self.duration, "dt": self.dt, "seed": self.seed,
-                  "noise_std": self.noise_std, "params": AUVParams(**dict(self.vehicle)),
+                  "noise_std": self.noise_std,
+                  "params": dataclasses.replace(nominal, **dict(self.vehicle)),
                   "gains": ControllerGains(**dict(self.gains)),
                   "plant_perturbation": dict(self.perturbation)}
         kwargs.update(dict(self.scenario))
         kwargs.update(dict(self.engine_options))
         return kwargs
+
+
+def hashed_form(config: dict) -> dict:
+    """A :meth:`RunConfig.to_dict` mapping as it is hashed: a built-in vehicle spelled as
+    its alias ``dof`` (``scenario.vehicle = "free"`` as ``scenario.dof = 6``; the planar
+    vehicle is the default and appears in neither), as runs were hashed before vehicles
+    had names, so saved runs and sweep records keep their hashes; any other vehicle by
+    its name."""
+    scenario = config.get("scenario", {})
+    alias = dof_alias(scenario["vehicle"]) if "vehicle" in scenario else None
+    if alias is None:
+        return dict(config)
+    scenario = {k: v for k, v in scenario.items() if k != "vehicle"}
+    return {**config, "scenario": {**scenario, "dof": alias}}
 
 
 def given_options(kwargs: dict, engine: str = "analytic") -> dict:
@@ -330,22 +355,24 @@ def _canonical(scenario, params, gains, engine_options: dict,
                engine: str = "analytic") -> dict:
     """The pair fields of a run's objects: only the values that differ from the
     defaults (a default value and no value are the same run), each in one form: -0.0
-    as 0.0; a 6-DOF run's planar start as its six values; an engine option at its
+    as 0.0; the vehicle by its name (``dof`` is its alias); the start as the vehicle's
+    own state (a 6-DOF run's planar start as its six values); the nominal parameters as
+    changes of the vehicle's ``defaults``; an engine option at its
     default, or one that selects only an implementation of the same numbers
     (``implementation_options``: MuJoCo's ``passive`` callback), left out; a model path
     as an absolute string."""
     top = ("duration", "dt", "seed", "noise_std", "plant_perturbation")
     extra = {k: v for k, v in _overrides(scenario, _default(Scenario)).items() if k not in top}
-    if scenario.dof == 6:
-        eta0, nu0 = scenario.state0()
-        for name, value in (("eta0", eta0), ("nu0", nu0)):
-            extra.pop(name, None)
-            if any(value):
-                extra[name] = tuple(value)
+    eta0, nu0 = scenario.state0()
+    for name, value in (("eta0", eta0), ("nu0", nu0)):
+        extra.pop(name, None)
+        if any(value):
+            extra[name] = tuple(value)
+    nominal = vehicle_named(scenario.vehicle).defaults
     return {
         "perturbation": _signless(pairs({k: v for k, v in scenario.plant_perturbation
                                          if v != 0.0})),
-        "vehicle": _signless(pairs(_overrides(params, _default(AUVParams)))),
+        "vehicle": _signless(pairs(_overrides(params, nominal))),
         "gains": _signless(pairs(_overrides(gains, _default(ControllerGains)))),
         "scenario": _signless(pairs(extra)),
         "engine_options": _signless(pairs(_engine_identity(engine, engine_options))),
@@ -385,18 +412,17 @@ def _signless(value):
 
 def inactive_of(cls, fields: dict, scenario, gains) -> list:
     """The options of a run (its RunConfig fields) that have no effect on it."""
-    from auv_mujoco.vehicles import vehicle_of_dof
     from auv_mujoco.vehicles.options import inactive_options, stays_in_plane
 
     controller = fields["controller"]
-    vehicle = vehicle_of_dof(scenario.dof)
+    vehicle = vehicle_named(scenario.vehicle)
     nominal = dict(fields["vehicle"]).get("buoyancy_ratio", 1.0)
     plant_ratio = nominal * (1.0 + dict(fields["perturbation"]).get("buoyancy_ratio", 0.0))
     in_plane = stays_in_plane(vehicle, eta0=scenario.eta0, nu0=scenario.nu0,
                               thrust_offset=scenario.thrust_offset, buoyancy_ratio=plant_ratio,
                               callable_controller=controller.startswith(CALLABLE_PREFIX))
     return inactive_options(
-        vehicle=vehicle_of_dof(scenario.dof), engine=fields["engine"],
+        vehicle=vehicle, engine=fields["engine"],
         controller=None if controller.startswith(CALLABLE_PREFIX) else controller,
         gains=gains, gain_overrides=dict(fields["gains"]),
         param_overrides=dict(fields["vehicle"]), perturbation=dict(fields["perturbation"]),

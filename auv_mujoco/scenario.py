@@ -1,9 +1,10 @@
-"""The simulated scenario (the paper's Section 6): run length, step, seed, disturbance,
-reference."""
+"""The simulated scenario (the paper's Section 6): the vehicle, run length, step, seed,
+disturbance, reference."""
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -18,10 +19,14 @@ from auv_mujoco.validation import (
     check_range,
     check_vector,
 )
+from auv_mujoco.vehicles import VEHICLES, Vehicle, dof_alias, vehicle_named, vehicle_of_dof
 
-__all__ = ["DOFS", "MAX_NOISE_STD", "MAX_THRUST_OFFSET", "MIN_DT", "Scenario"]
+__all__ = ["ALIASES", "MAX_NOISE_STD", "MAX_THRUST_OFFSET", "MIN_DT", "Scenario",
+           "chosen_vehicle"]
 
-DOFS = (3, 6)  # the planar vehicle and the vehicle free in six degrees of freedom
+# Keywords a Scenario takes besides its fields: ``dof`` 3 or 6, the alias of the planar
+# and the free vehicle.
+ALIASES = ("dof",)
 MAX_THRUST_OFFSET = 1.0  # [m] per component: the hull is 1.5 m long, 0.5 m across
 
 MAX_STEPS = 50_000_000
@@ -71,6 +76,32 @@ def _check_perturbation(value) -> tuple[tuple[str, float], ...]:
     return tuple(sorted(pairs))
 
 
+def chosen_vehicle(vehicle, dof, prefix: str = "Scenario.") -> Vehicle:
+    """The vehicle a run names: ``vehicle`` (a registered name or Vehicle; None: the
+    planar one) or its alias ``dof`` (3 or 6; None: not given); both given must agree,
+    else one ConfigError naming ``dof`` (fields named with ``prefix``)."""
+    if dof is not None and (isinstance(dof, (bool, np.bool_))
+                            or not isinstance(dof, (int, np.integer))):
+        raise ConfigError(prefix + "dof", dof, "3 (planar) or 6 (free), an integer")
+    aliased = None if dof is None else vehicle_of_dof(dof, prefix + "dof")
+    if vehicle is None:
+        return aliased or VEHICLES["planar"]
+    named = vehicle_named(vehicle, prefix + "vehicle")
+    if aliased is not None and aliased is not named:
+        alias = dof_alias(named)
+        raise ConfigError(prefix + "dof", dof,
+                          (f"{alias} for vehicle={named.name!r}" if alias is not None else
+                           f"no dof with vehicle={named.name!r} (dof is the alias of the "
+                           "'planar' and 'free' vehicles only)")
+                          + " (dof is the vehicle's alias: give one of them)")
+    return named
+
+
+def _spelled(vehicle: Vehicle) -> str:
+    alias = dof_alias(vehicle)
+    return f"vehicle={vehicle.name!r}" if alias is None else f"dof={alias}"
+
+
 @dataclasses.dataclass(frozen=True)
 class Scenario:
     """One closed-loop run.
@@ -83,12 +114,16 @@ class Scenario:
     (Eq. 8), as ``((field, change), ...)``; ``eta0`` and ``nu0`` the initial state;
     ``position_limit`` [m] and ``velocity_limit`` [m/s or rad/s] mark a runaway.
 
-    ``dof`` 3 (the paper's planar vehicle) or 6 (the vehicle free in six degrees of
-    freedom: ``eta0``, ``nu0`` take six values, or three read as the planar
-    (x, y, psi) and (u, v, r) with the rest zero); ``thrust_offset`` the thrust line's
-    point relative to the centre of gravity [m], each component in [-1, 1] (6-DOF
-    only); ``current`` None (still water) or a :class:`~auv_mujoco.current.Current`
-    (or a mapping of its fields).
+    ``vehicle`` the name of a registered vehicle (:data:`auv_mujoco.vehicles.VEHICLES`;
+    given as a name or a Vehicle, stored as its name; default ``"planar"``, the paper's
+    vehicle; ``"free"``: the vehicle free in six degrees of freedom). ``dof`` is its
+    alias: ``Scenario(dof=6)`` is ``Scenario(vehicle="free")``, ``dof=3`` the planar
+    vehicle; both given must agree. ``scenario.dof`` (read-only) is the vehicle's number
+    of degrees of freedom. ``eta0``, ``nu0`` take one value per degree of freedom, or
+    three read as the planar (x, y, psi) and (u, v, r) with the rest zero;
+    ``thrust_offset`` the thrust line's point relative to the centre of gravity [m],
+    each component in [-1, 1] (the free vehicle only); ``current`` None (still water)
+    or a :class:`~auv_mujoco.current.Current` (or a mapping of its fields).
     """
 
     duration: float = 100.0
@@ -101,7 +136,7 @@ class Scenario:
     nu0: tuple[float, float, float] = (0.0, 0.0, 0.0)
     position_limit: float = 1e4
     velocity_limit: float = 1e3
-    dof: int = 3
+    vehicle: str = "planar"
     thrust_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     current: Current | None = None
 
@@ -125,23 +160,23 @@ class Scenario:
                               f"a disturbance sigma in [0, {MAX_NOISE_STD:g}] N")
         check_choice(p + "reference", self.reference, REFERENCES)
         set_(self, "plant_perturbation", _check_perturbation(self.plant_perturbation))
-        dof = self.dof
-        if isinstance(dof, (bool, np.bool_)) or not isinstance(dof, (int, np.integer)) \
-                or dof not in DOFS:
-            raise ConfigError(p + "dof", dof, "3 (planar) or 6 (free), an integer")
-        set_(self, "dof", int(dof))
+        vehicle = vehicle_named(self.vehicle, p + "vehicle")
+        set_(self, "vehicle", vehicle.name)
         for name in ("eta0", "nu0"):
             value = getattr(self, name)
-            n = 6 if self.dof == 6 and hasattr(value, "__len__") and len(value) != 3 else 3
+            n = vehicle.dof if hasattr(value, "__len__") and len(value) != 3 else 3
             set_(self, name, check_vector(p + name, value, n))
         set_(self, "thrust_offset", check_vector(p + "thrust_offset", self.thrust_offset, 3))
         for i, r in enumerate(self.thrust_offset):
             if abs(r) > MAX_THRUST_OFFSET:
                 raise ConfigError(f"{p}thrust_offset[{i}]", r, "in [-1, 1] m")
-        if self.dof == 3 and any(self.thrust_offset):
+        if "thrust_offset" not in vehicle.scenario and any(self.thrust_offset):
+            owners = [v for v in VEHICLES.values() if "thrust_offset" in v.scenario]
             raise ConfigError(p + "thrust_offset", self.thrust_offset,
-                              "(0, 0, 0) for dof=3 (a thrust line off the centre of "
-                              "gravity needs the 6-DOF vehicle: dof=6)")
+                              f"(0, 0, 0) for {_spelled(vehicle)} (a thrust line off the "
+                              "centre of gravity needs the "
+                              + " or ".join(f"{v.dof}-DOF vehicle: {_spelled(v)}"
+                                            for v in owners) + ")")
         set_(self, "current", as_current(self.current))
         set_(self, "position_limit", check_positive(p + "position_limit", self.position_limit))
         set_(self, "velocity_limit", check_positive(p + "velocity_limit", self.velocity_limit))
@@ -154,13 +189,40 @@ class Scenario:
     def state0(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """The initial ``(eta, nu)`` of ``dof`` values each (a planar start of a 6-DOF
         run is placed in the plane z = 0, level)."""
-        if len(self.eta0) == self.dof and len(self.nu0) == self.dof:
-            return self.eta0, self.nu0
+        vehicle = vehicle_named(self.vehicle)
 
         def lift(v):
-            return v if len(v) == 6 else (v[0], v[1], 0.0, 0.0, 0.0, v[2])
+            if len(v) == vehicle.dof:
+                return v
+            out = [0.0] * vehicle.dof
+            for i, value in zip(vehicle.planar_slots, v, strict=True):
+                out[i] = value
+            return tuple(out)
         return lift(self.eta0), lift(self.nu0)
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in dataclasses.fields(cls))
+        """The keywords a Scenario takes: its fields and the alias ``dof``."""
+        return tuple(f.name for f in dataclasses.fields(cls)) + ALIASES
+
+
+def _dof(self) -> int:
+    """The number of degrees of freedom of the run's vehicle (3 planar, 6 free); the
+    keyword ``dof`` is the alias of ``vehicle``."""
+    return vehicle_named(self.vehicle).dof
+
+
+_fields_init = Scenario.__init__
+
+
+@functools.wraps(_fields_init)
+def _init(self, *args, dof=None, **kwargs):
+    """The dataclass's ``__init__`` plus the keyword ``dof``, the vehicle's alias (not a
+    field: ``dataclasses.replace`` and ``asdict`` see ``vehicle`` only)."""
+    if dof is not None:
+        kwargs["vehicle"] = chosen_vehicle(kwargs.get("vehicle"), dof).name
+    _fields_init(self, *args, **kwargs)
+
+
+Scenario.__init__ = _init
+Scenario.dof = property(_dof, doc=_dof.__doc__)

@@ -85,12 +85,14 @@ TOML_CASES = [
     ("random = " + "[" * 300 + "]" * 300,
      "{f}[sweep].random='<list nested deeper than 16>' is invalid: expected tables and "
      "arrays nested at most 16 deep"),
-    ("random = " + "[" * 3000 + "]" * 3000,  # deeper than tomllib can recurse
-     "--config='{f}' is invalid: expected TOML whose tables and arrays nest at most 16 "
-     "deep"),
+    # deeper than tomllib can recurse: the one TOML reader's message, the same for the
+    # run's, the sweep's and the tuner's files (tests/test_vehicle_identity.py)
+    ("random = " + "[" * 3000 + "]" * 3000,
+     "{f}: nesting='<TOML nested deeper than 16>' is invalid: expected tables and arrays "
+     "nested at most 16 deep"),
     ("gains = " + "{a = " * 2000 + "1" + "}" * 2000,
-     "--config='{f}' is invalid: expected TOML whose tables and arrays nest at most 16 "
-     "deep"),
+     "{f}: nesting='<TOML nested deeper than 16>' is invalid: expected tables and arrays "
+     "nested at most 16 deep"),
 ]
 
 

@@ -113,7 +113,7 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
 def _planar_in_a_current(ctrl, plant_engine, scenario, E, ready, current):
     from auv_mujoco.compiled import loop6  # it builds on this module
 
-    free = dataclasses.replace(scenario, dof=6)
+    free = dataclasses.replace(scenario, vehicle="free")
     t, eta, nu, tau = loop6.run_loop(ctrl, plant_engine.free_plant, free, E, ready, current)
     planar = list(PLANAR.slots)  # (x, y, psi), (u, v, r), (X, Y, N)
     return t, eta[:, planar], nu[:, planar], tau[:, planar]

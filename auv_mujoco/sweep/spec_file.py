@@ -30,10 +30,9 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import tomllib
 from pathlib import Path
 
-from auv_mujoco.clitools import read_config_text
+from auv_mujoco.clitools import read_toml
 from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import check_workers
@@ -135,14 +134,4 @@ def load_sweep_file(path) -> tuple[dict, dict]:
     """Read ``path`` and return :func:`sweep_from_dict` of it; errors name the file."""
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError("--config", path, "a TOML file path")
-    path = Path(path)
-    text = read_config_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
-    except RecursionError:  # tomllib parses nested arrays and tables recursively
-        raise ConfigError("--config", str(path),
-                          f"TOML whose tables and arrays nest at most {MAX_NESTING} deep") \
-            from None
-    return sweep_from_dict(data, source=str(path))
+    return sweep_from_dict(read_toml(path), source=str(path))

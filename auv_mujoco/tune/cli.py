@@ -26,9 +26,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tomllib
 
-from auv_mujoco.clitools import CommandParser, parse_float, read_config_text
+from auv_mujoco.clitools import CommandParser, parse_float, read_toml
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.streams import guarded_command
@@ -117,13 +116,7 @@ _FILE_KEYS = {f for f in TuneSpec.__dataclass_fields__}
 
 
 def _load_file(path: str) -> dict:
-    try:
-        data = tomllib.loads(read_config_text(path))
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("--config", path, f"valid TOML ({exc})") from None
-    except RecursionError:
-        raise ConfigError("--config", path, f"TOML nested at most {MAX_NESTING} deep") \
-            from None
+    data = read_toml(path)
     for table in data:
         if table != "tune":
             raise ConfigError(f"{path}: [{table}]", data[table], "only a [tune] table")

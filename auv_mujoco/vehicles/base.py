@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from auv_mujoco.params import AUVParams
+
 __all__ = ["ETA_NAMES", "NU_NAMES", "TAU_NAMES", "Vehicle"]
 
 ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
@@ -35,7 +37,9 @@ class Vehicle:
     (``hydrodynamics="fluid"``: the rigid body and, free, the restoring terms);
     ``scenario``, ``gains``: the :class:`~auv_mujoco.scenario.Scenario` and
     :class:`~auv_mujoco.controllers.ControllerGains` fields that exist for this vehicle
-    only (the option table refuses them on another); ``description``: one line.
+    only (the option table refuses them on another); ``description``: one line;
+    ``defaults``: its nominal parameters, what a run of it uses when no ``params`` are
+    given (both built-in vehicles: Table 1 with the out-of-plane rules, ``AUVParams()``).
     """
 
     name: str
@@ -49,6 +53,7 @@ class Vehicle:
     scenario: tuple[str, ...] = ()
     gains: tuple[str, ...] = ()
     description: str = ""
+    defaults: AUVParams = AUVParams()
 
     def __post_init__(self):
         if len(self.slots) != self.dof or len(self.actuators) != self.dof:
@@ -56,6 +61,8 @@ class Vehicle:
                              "entries each")
         if not set(self.fluid_params) <= set(self.params):
             raise ValueError(f"vehicle {self.name!r}: fluid_params must be among params")
+        if not isinstance(self.defaults, AUVParams):
+            raise ValueError(f"vehicle {self.name!r}: defaults must be an AUVParams")
 
     @property
     def planar_slots(self) -> tuple[int, int, int]:
