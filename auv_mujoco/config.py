@@ -10,10 +10,12 @@ Example::
     switching = "sat"
 
     [scenario]
+    vehicle = "planar"       # a registered vehicle; dof = 3 | 6 is the alias
     duration = 50.0
     noise_std = 1.0
 
-Unknown tables and keys are errors that suggest the closest valid name; values are
+``[vehicle]`` holds the nominal parameters that differ from the scenario's vehicle's
+``defaults`` (Table 1 for the built-in ones). Unknown tables and keys are errors that suggest the closest valid name; values are
 validated by :class:`AUVParams`, :class:`ControllerGains` and :class:`Scenario`, and
 every error names the file, the table and the key (``study.toml: [scenario] seed``) and
 the allowed range. Values nested deeper than :data:`MAX_DEPTH` are refused; the file
@@ -31,6 +33,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import MAX_NESTING, check_nesting
+from auv_mujoco.vehicles import vehicle_named
 
 __all__ = ["MAX_DEPTH", "Config", "config_from_dict", "load_config"]
 
@@ -40,7 +43,8 @@ _TABLES = {"vehicle": AUVParams, "controller": ControllerGains, "scenario": Scen
 
 @dataclasses.dataclass(frozen=True)
 class Config:
-    """A validated configuration: nominal vehicle, controller gains and scenario."""
+    """A validated configuration: nominal parameters, controller gains and scenario
+    (with the vehicle)."""
 
     params: AUVParams = AUVParams()
     gains: ControllerGains = ControllerGains()
@@ -87,7 +91,7 @@ def _renamed(exc: ConfigError, cls, table: str, values: dict, source: str) -> Co
 def _build(table: str, cls, values, source: str):
     if not isinstance(values, dict):
         raise ConfigError(_field(source, table), values, "a table of key = value pairs")
-    names = [f.name for f in dataclasses.fields(cls)]
+    names = list(cls.field_names())  # a Scenario's include the alias dof
     for key in values:
         if key not in names:
             raise ConfigError(_field(source, table, key), values[key], _suggest(key, names))
@@ -116,8 +120,12 @@ def config_from_dict(data: dict, source: str = "config") -> Config:
             built["vehicle"].perturbed(dict(built["scenario"].plant_perturbation))
         except ConfigError as exc:
             raise _renamed(exc, Scenario, "scenario", data["scenario"], source) from None
-    return Config(params=built["vehicle"], gains=built["controller"],
-                  scenario=built["scenario"])
+    params = built["vehicle"]
+    nominal = vehicle_named(built["scenario"].vehicle).defaults
+    if nominal != AUVParams():  # [vehicle] changes the scenario's vehicle's defaults
+        params = dataclasses.replace(nominal, **{k: getattr(params, k)
+                                                 for k in data.get("vehicle", {})})
+    return Config(params=params, gains=built["controller"], scenario=built["scenario"])
 
 
 def load_config(path) -> Config:

@@ -22,7 +22,9 @@ from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import check_path, closest_name
 from auv_mujoco.vehicles import vehicle_named
 
-__all__ = ["RunParts", "resolve", "split_options", "unknown_option"]
+__all__ = ["RunParts", "overridden", "resolve", "split_options", "unknown_option"]
+
+VEHICLE_KEYWORDS = ("vehicle", "dof")  # one choice: the vehicle and its alias
 
 
 def split_options(options: dict) -> tuple[dict, dict, dict]:
@@ -32,6 +34,14 @@ def split_options(options: dict) -> tuple[dict, dict, dict]:
     for key, value in options.items():
         (gains if key in g_names else scenario if key in s_names else engine)[key] = value
     return gains, scenario, engine
+
+
+def overridden(base: dict, changes: dict) -> dict:
+    """simulate() keywords ``base`` with ``changes`` on top, ``vehicle`` and its alias
+    ``dof`` counting as one keyword (a change of either replaces the base's vehicle)."""
+    if any(k in changes for k in VEHICLE_KEYWORDS):
+        base = {k: v for k, v in base.items() if k not in VEHICLE_KEYWORDS}
+    return {**base, **changes}
 
 
 def unknown_option(key: str, engine: str, known, engine_options) -> str:

@@ -27,7 +27,7 @@ from pathlib import Path
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.keywords import RunParts, resolve, split_options, unknown_option
+from auv_mujoco.keywords import RunParts, overridden, resolve, split_options, unknown_option
 from auv_mujoco.params import AUVParams
 from auv_mujoco.scenario import Scenario, chosen_vehicle
 from auv_mujoco.validation import (
@@ -246,7 +246,7 @@ class RunConfig:
         controller = kwargs.pop("controller", self.controller)
         engine = kwargs.pop("engine", self.engine)
         changed = RunConfig.from_options(controller, engine, drop_inactive=drop_inactive,
-                                         **{**self.simulate_kwargs(), **kwargs})
+                                         **overridden(self.simulate_kwargs(), kwargs))
         return dataclasses.replace(changed, t_from=self.t_from)
 
     @classmethod

@@ -24,9 +24,9 @@ from auv_mujoco.vehicles import VEHICLES, Vehicle, dof_alias, vehicle_named, veh
 __all__ = ["ALIASES", "MAX_NOISE_STD", "MAX_THRUST_OFFSET", "MIN_DT", "Scenario",
            "chosen_vehicle"]
 
-# Keywords a Scenario takes besides its fields: ``dof`` 3 or 6, the alias of the planar
-# and the free vehicle.
-ALIASES = ("dof",)
+# Keywords a Scenario takes besides its fields, and the field each one sets: ``dof`` 3
+# or 6, the alias of the planar and the free vehicle.
+ALIASES = {"dof": "vehicle"}
 MAX_THRUST_OFFSET = 1.0  # [m] per component: the hull is 1.5 m long, 0.5 m across
 
 MAX_STEPS = 50_000_000
@@ -203,7 +203,7 @@ class Scenario:
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
         """The keywords a Scenario takes: its fields and the alias ``dof``."""
-        return tuple(f.name for f in dataclasses.fields(cls)) + ALIASES
+        return tuple(f.name for f in dataclasses.fields(cls)) + tuple(ALIASES)
 
 
 def _dof(self) -> int:

@@ -22,6 +22,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.keywords import overridden
 from auv_mujoco.metrics import steady_metrics
 from auv_mujoco.result import Result
 from auv_mujoco.runconfig import RunConfig
@@ -56,6 +57,15 @@ class RunSpec:
     options: tuple[tuple[str, object], ...] = ()
 
     @property
+    def vehicle(self):
+        """The :class:`~auv_mujoco.vehicles.Vehicle` this run's options select
+        (``vehicle=`` or its alias ``dof=``; the planar one by default)."""
+        from auv_mujoco.scenario import chosen_vehicle
+
+        options = dict(self.options)
+        return chosen_vehicle(options.get("vehicle"), options.get("dof"), "")
+
+    @property
     def hydrodynamics(self) -> str | None:
         return dict(self.options).get("hydrodynamics")
 
@@ -80,7 +90,7 @@ class RunSpec:
         run, a seed on the noise-free run) are left out of it: the job checks that each
         acts on some run (:func:`auv_mujoco.study.check_study_options`)."""
         kwargs = base.simulate_kwargs() if isinstance(base, RunConfig) else dict(base)
-        kwargs.update(noise_std=self.noise_std, **dict(self.options))
+        kwargs = overridden(kwargs, {"noise_std": self.noise_std, **dict(self.options)})
         return RunConfig.from_options(self.controller, self.engine, drop_inactive=True,
                                       **kwargs)
 
@@ -161,7 +171,8 @@ class Study:
 # the paper's sign(s) into the boundary-layer run) and each verdict into a comparison of
 # a run with itself.
 PER_CASE_FIELDS = {
-    "dof": "the 6-DOF study runs its cases on dof=6 and their baselines on dof=3",
+    "vehicle": "the 6-DOF study runs its cases on the 'free' vehicle (dof=6) and their "
+               "baselines on the 'planar' one (dof=3)",
     "thrust_offset": "the 6-DOF study sets the thrust line per case",
     "current": "the 6-DOF study runs one case in a current against a baseline in the same "
                "current, and the others in still water",

@@ -220,10 +220,11 @@ def test_the_vehicles_are_values_and_vehicle_is_the_alias_of_dof():
     b = simulate("hybrid", duration=0.05, dt=0.01, dof=6, compiled=False)
     assert a.eta.shape == (6, 6) and _same(a, b)
     assert a.metadata["config_hash"] == b.metadata["config_hash"]
-    with pytest.raises(ConfigError, match=r"^vehicle='boat' is invalid: expected one of "
-                                          r"'planar', 'free'$"):
+    # vehicle is a Scenario field, named as each of them is
+    with pytest.raises(ConfigError, match=r"^Scenario\.vehicle='boat' is invalid: expected "
+                                          r"one of 'planar', 'free'$"):
         simulate("hybrid", duration=0.05, vehicle="boat")
-    with pytest.raises(ConfigError, match=r"^dof=3 is invalid: expected 6 for "
+    with pytest.raises(ConfigError, match=r"^Scenario\.dof=3 is invalid: expected 6 for "
                                           r"vehicle='free'"):
         RunConfig.from_options("hybrid", vehicle="free", dof=3)
 
@@ -358,7 +359,8 @@ def test_a_control_that_is_not_real_numbers_is_refused_not_coerced(tau):
 
 # --- a study's per-case fields belong to the study --------------------------------------------
 @pytest.mark.parametrize("text, field", [
-    ("[scenario]\ndof = 6\n", "dof"),
+    ("[scenario]\ndof = 6\n", "vehicle"),  # dof is the vehicle's alias
+    ("[scenario]\nvehicle = \"free\"\n", "vehicle"),
     ("[scenario]\nthrust_offset = [0.0, 0.0, -0.1]\n", "thrust_offset"),
     ("[scenario]\ncurrent = {speed = 0.2}\n", "current"),
     ("[controller]\nswitching = \"sat\"\n", "switching"),
@@ -540,7 +542,7 @@ def test_one_run_one_hash_across_spellings_of_engine_options_and_starts():
     six = RunConfig("hybrid", scenario={"dof": 6, "eta0": (1.0, 2.0, 0.5)})
     assert six == RunConfig("hybrid", scenario={"dof": 6, "eta0": (1, 2, 0, 0, 0, 0.5)})
     assert RunConfig("hybrid", scenario={"dof": 6, "eta0": (0.0,) * 6}).scenario == (
-        ("dof", 6),)
+        ("vehicle", "free"),)  # the vehicle by its name, dof its alias
     # a run with a hull is rerun from its own record, to the same hash
     run = RunConfig.from_options("pd", "mujoco", hydrodynamics="fluid", duration=0.05,
                                  dt=0.01, fluid_hull=FluidHull(semi_axes=(0.7, 0.25, 0.25)))

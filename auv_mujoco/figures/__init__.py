@@ -7,7 +7,7 @@ for the 6-DOF study, ``six_dof_attitude`` and ``six_dof_errors``.
 """
 
 from auv_mujoco.figures import extra, paper, six_dof  # noqa: F401  (register the figures)
-from auv_mujoco.figures.registry import FIGURES, make_figures, register_figure
+from auv_mujoco.figures.catalog import FIGURES, make_figures, register_figure
 from auv_mujoco.figures.style import envelope, save_figure
 
 __all__ = ["FIGURES", "envelope", "make_figures", "register_figure", "save_figure"]

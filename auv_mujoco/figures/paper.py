@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from auv_mujoco.figures.registry import register_figure
+from auv_mujoco.figures.catalog import register_figure
 from auv_mujoco.figures.style import COLORS, REFERENCE_STYLE, envelope, new_figure
 from auv_mujoco.study import Study
 

@@ -76,7 +76,7 @@ def _planar_specs(controllers, engines, *, noise, noise_run, fluid, sat) -> list
 
 def estimated_cost(spec: RunSpec) -> float:
     """A relative cost, to start the longest runs first."""
-    six = _SIX_DOF_COST if dict(spec.options).get("dof") == 6 else 1.0
+    six = _SIX_DOF_COST if _is_6dof(spec) else 1.0
     return (_ENGINE_COST.get(spec.engine_label, 10.0) * _CONTROLLER_COST.get(spec.controller, 1.0)
             * six)
 
@@ -133,7 +133,9 @@ def estimated_peak_bytes(specs: Sequence[RunSpec], n_steps: int, workers: int,
 
 
 def _is_6dof(spec: RunSpec) -> bool:
-    return dict(spec.options).get("dof") == 6
+    """Whether the run moves six degrees of freedom (the costs above were measured on
+    the free vehicle against the planar one)."""
+    return spec.vehicle.dof == 6
 
 
 def check_memory(specs: Sequence[RunSpec], sim_kwargs: dict, n_steps: int, workers: int,

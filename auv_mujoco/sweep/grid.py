@@ -30,7 +30,7 @@ from auv_mujoco.engines import ENGINES, make_engine
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.runconfig import RunConfig, checked_pairs, freeze, inactive_of
-from auv_mujoco.scenario import Scenario
+from auv_mujoco.scenario import ALIASES, Scenario
 from auv_mujoco.sweep.draws import RandomDraws
 from auv_mujoco.validation import (
     check_choice,
@@ -226,7 +226,8 @@ class SweepSpec:
         scenario = _renamed("scenario.", "Scenario.", Scenario, duration=self.duration,
                             dt=self.dt, **dict(extras))
         object.__setattr__(self, "scenario",
-                           _changed(scenario, Scenario(), sorted(dict(extras))))
+                           _changed(scenario, Scenario(),
+                                    sorted({ALIASES.get(n, n) for n in dict(extras)})))
 
     def _check_engine_options(self):
         options = []

@@ -36,6 +36,7 @@ from auv_mujoco.clitools import read_toml
 from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import check_workers
+from auv_mujoco.scenario import ALIASES
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import parse_seeds
 from auv_mujoco.validation import MAX_NESTING, check_nesting, check_path
@@ -87,7 +88,8 @@ def sweep_from_dict(data: dict, source: str = "config") -> tuple[dict, dict]:
     if "plant_perturbation" in given:
         spec["perturb"] = {k: (v,) for k, v in base.scenario.plant_perturbation}
     spec["scenario"] = _changed(base.scenario, sorted(
-        given - set(SCENARIO_AS_SWEEP) - set(SCENARIO_AS_AXIS) - {"plant_perturbation"}))
+        {ALIASES.get(k, k) for k in given}  # dof=6 is vehicle="free"
+        - set(SCENARIO_AS_SWEEP) - set(SCENARIO_AS_AXIS) - {"plant_perturbation"}))
     execution = _execution({k: sweep.pop(k) for k in EXECUTION_KEYS if k in sweep}, source)
     if isinstance(sweep.get("seeds"), str):
         sweep["seeds"] = parse_seeds(f"{source}[sweep].seeds", sweep["seeds"])

@@ -1,4 +1,4 @@
-"""Figure registry: each figure is a builder ``study -> Figure | None`` under a name."""
+"""The figure catalogue: each figure is a builder ``study -> Figure | None`` under a name."""
 
 from __future__ import annotations
 
