@@ -1,7 +1,8 @@
 """auv_mujoco: the planar AUV fractional sliding-mode / hybrid control study.
 
 Analytic 3-DOF model (paper Eqs. 1-9, Table 1), Grünwald–Letnikov operator, FSMC,
-hybrid and PD controllers, one closed loop over interchangeable engines.
+hybrid and PD controllers, one closed loop over interchangeable engines; the vehicle is
+a value (``Scenario.vehicle``: ``"planar"``, ``"free"`` or one of :func:`register_vehicle`).
 """
 
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains
@@ -11,6 +12,7 @@ from auv_mujoco.params import AUVParams
 from auv_mujoco.result import Result
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.simulate import simulate
+from auv_mujoco.vehicles import VEHICLES, Vehicle, register_vehicle
 
 __all__ = [
     "AUVError",
@@ -23,5 +25,8 @@ __all__ = [
     "RenderError",
     "Result",
     "Scenario",
+    "VEHICLES",
+    "Vehicle",
+    "register_vehicle",
     "simulate",
 ]
