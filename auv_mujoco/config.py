@@ -15,11 +15,13 @@ Example::
     noise_std = 1.0
 
 ``[vehicle]`` holds the nominal parameters that differ from the scenario's vehicle's
-``defaults`` (Table 1 for the built-in ones). Unknown tables and keys are errors that suggest the closest valid name; values are
-validated by :class:`AUVParams`, :class:`ControllerGains` and :class:`Scenario`, and
-every error names the file, the table and the key (``study.toml: [scenario] seed``) and
-the allowed range. Values nested deeper than :data:`MAX_DEPTH` are refused; the file
-must be a regular file of at most 1 MiB (:data:`auv_mujoco.clitools.MAX_CONFIG_BYTES`).
+``defaults`` (Table 1 for the built-in ones). Unknown tables and keys are errors that
+suggest the closest valid name; values are validated by :class:`AUVParams`,
+:class:`ControllerGains` and :class:`Scenario`, and every error names the file, the
+table and the key (``study.toml: [scenario] seed``) and the allowed range. Values nested
+deeper than :data:`MAX_DEPTH` are refused; the file must be a regular file of at most
+1 MiB (:data:`auv_mujoco.clitools.MAX_CONFIG_BYTES`), read by
+:func:`auv_mujoco.clitools.read_toml`.
 """
 
 from __future__ import annotations

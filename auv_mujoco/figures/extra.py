@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from auv_mujoco.figures.paper import LOG_FLOOR, error_norm
 from auv_mujoco.figures.catalog import register_figure
+from auv_mujoco.figures.paper import LOG_FLOOR, error_norm
 from auv_mujoco.figures.style import AXIS_COLORS, COLORS, envelope, new_figure
 from auv_mujoco.metrics import STEADY_FROM_S, rms_error_norm
 from auv_mujoco.study import Study

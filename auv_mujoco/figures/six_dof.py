@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from auv_mujoco.figures.paper import LOG_FLOOR
 from auv_mujoco.figures.catalog import register_figure
+from auv_mujoco.figures.paper import LOG_FLOOR
 from auv_mujoco.figures.style import envelope, new_figure
 from auv_mujoco.studies.six_dof import CASES, case_of_role
 from auv_mujoco.study import Study
