@@ -30,13 +30,13 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import tomllib
 from pathlib import Path
 
-from auv_mujoco.clitools import read_config_text
+from auv_mujoco.clitools import read_toml
 from auv_mujoco.config import config_from_dict
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import check_workers
+from auv_mujoco.scenario import ALIASES
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import parse_seeds
 from auv_mujoco.validation import MAX_NESTING, check_nesting, check_path
@@ -88,7 +88,8 @@ def sweep_from_dict(data: dict, source: str = "config") -> tuple[dict, dict]:
     if "plant_perturbation" in given:
         spec["perturb"] = {k: (v,) for k, v in base.scenario.plant_perturbation}
     spec["scenario"] = _changed(base.scenario, sorted(
-        given - set(SCENARIO_AS_SWEEP) - set(SCENARIO_AS_AXIS) - {"plant_perturbation"}))
+        {ALIASES.get(k, k) for k in given}  # dof=6 is vehicle="free"
+        - set(SCENARIO_AS_SWEEP) - set(SCENARIO_AS_AXIS) - {"plant_perturbation"}))
     execution = _execution({k: sweep.pop(k) for k in EXECUTION_KEYS if k in sweep}, source)
     if isinstance(sweep.get("seeds"), str):
         sweep["seeds"] = parse_seeds(f"{source}[sweep].seeds", sweep["seeds"])
@@ -135,14 +136,4 @@ def load_sweep_file(path) -> tuple[dict, dict]:
     """Read ``path`` and return :func:`sweep_from_dict` of it; errors name the file."""
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError("--config", path, "a TOML file path")
-    path = Path(path)
-    text = read_config_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
-    except RecursionError:  # tomllib parses nested arrays and tables recursively
-        raise ConfigError("--config", str(path),
-                          f"TOML whose tables and arrays nest at most {MAX_NESTING} deep") \
-            from None
-    return sweep_from_dict(data, source=str(path))
+    return sweep_from_dict(read_toml(path), source=str(path))
