@@ -10,7 +10,7 @@ seeded stream (the run's ``seed``; the disturbance E keeps its numbers):
     V_(n+1) = speed + a (V_n - speed) + std sqrt(1 - a^2) xi_n,   a = exp(-dt / T),
 
 starting at ``V_0 = speed``. The vehicles see it through Fossen's relative velocity
-(``auv_mujoco.laws.vehicle6``); the water's own acceleration between samples is
+(``auv_mujoco.laws.free``); the water's own acceleration between samples is
 neglected (a Gauss–Markov speed changes by millimetres per second each second).
 """
 

@@ -3,14 +3,14 @@
 Frames: ``eta = (x, y, psi)`` earth frame [m, m, rad]; ``nu = (u, v, r)`` body frame
 [m/s, m/s, rad/s]; ``tau = (X, Y, N)`` body-frame force [N, N] and moment [N m].
 All functions are pure and take numpy arrays of shape (3,); the laws themselves are
-:mod:`auv_mujoco.laws.vehicle` (the compiled loops inline the same functions).
+:mod:`auv_mujoco.laws.planar` (the compiled loops inline the same functions).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.laws import vehicle as law
+from auv_mujoco.laws import planar as law
 from auv_mujoco.laws.records import vehicle
 from auv_mujoco.params import AUVParams
 

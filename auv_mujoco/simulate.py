@@ -11,7 +11,7 @@ import numpy as np
 from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
-from auv_mujoco.controllers.six_dof import SixDof
+from auv_mujoco.controllers.six_dof import on_vehicle
 from auv_mujoco.current import current_sequence
 from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
@@ -24,6 +24,7 @@ from auv_mujoco.result import Result
 from auv_mujoco.runconfig import CALLABLE_PREFIX, RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.validation import closest_name
+from auv_mujoco.vehicles import vehicle_of
 from auv_mujoco.versions import versions
 
 __all__ = ["STATE_NAMES", "check_state", "simulate", "split_options"]
@@ -79,13 +80,11 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     reference = make_reference(scenario.reference)
     n_steps = scenario.n_steps
     if isinstance(controller, str):
-        ctrl = make_controller(controller, params, gains, reference, scenario.dt,
-                               capacity=n_steps + 2)
-        if scenario.dof == 6:
-            ctrl = SixDof(ctrl)
+        ctrl = on_vehicle(make_controller(controller, params, gains, reference, scenario.dt,
+                                          capacity=n_steps + 2), vehicle_of(scenario))
     else:
         ctrl = controller
-    plant_engine = make_engine(engine, plant, scenario.dt, dof=scenario.dof,
+    plant_engine = make_engine(engine, plant, scenario.dt, vehicle=vehicle_of(scenario),
                                thrust_offset=scenario.thrust_offset,
                                current=scenario.current is not None, **e_opts)
     E = disturbance_sequence(n_steps, scenario.noise_std, scenario.seed)
@@ -195,7 +194,7 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
             raise ConfigError("controller", ctrl, "a controller that leaves eta and nu "
                               "unchanged (they are read-only copies of the recorded "
                               "state; copy them to change them)") from None
-        tau[n] = check_tau(n, t[n], out, dof)
+        tau[n] = check_tau(n, t[n], out, plant_engine.vehicle)
         if n < n_steps:
             if current is None:
                 plant_engine.step(tau[n], E[n])

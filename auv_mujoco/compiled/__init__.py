@@ -2,7 +2,9 @@
 
 :func:`auv_mujoco.simulate` takes this path automatically (``compiled=None``) when numba
 is importable, the controller is one of these registered laws and the engine is
-``"analytic"`` (:mod:`.loop`) or ``"mujoco"`` (:mod:`.mujoco_loop`); ``compiled=False``
+``"analytic"`` (:mod:`.analytic_loop`) or ``"mujoco"`` (:mod:`.mujoco_loop`), for any
+vehicle (each module has one kernel per dynamics family, one shared driver:
+:mod:`.blocks`); ``compiled=False``
 forces the pure-numpy reference loop and ``compiled=True`` makes an unsupported case a
 :class:`~auv_mujoco.ConfigError`. Both paths give the same trajectory up to rounding
 (tests/test_compiled.py, tests/test_compiled_mujoco.py) and the same

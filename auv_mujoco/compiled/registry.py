@@ -6,7 +6,7 @@ import importlib.util
 
 from auv_mujoco.controllers import FSMCController, HybridController, PDController
 from auv_mujoco.controllers.six_dof import SixDof
-from auv_mujoco.engines import ENGINES, ENGINES6
+from auv_mujoco.engines import ENGINES
 from auv_mujoco.fractional import FastGL
 from auv_mujoco.reference import CircleReference, SineReference
 
@@ -15,19 +15,19 @@ __all__ = ["LAWS", "LOOPS", "REFERENCES", "available", "loop_module", "unsupport
 # Exact classes (a subclass may change the law, so it takes the pure path).
 LAWS = (FSMCController, HybridController, PDController)
 REFERENCES = (SineReference, CircleReference)
-# Engine name -> the module whose run_loop drives it (imported only when used). Only the
-# registered class itself qualifies (a subclass may change the plant).
-LOOPS = {"analytic": "auv_mujoco.compiled.loop", "mujoco": "auv_mujoco.compiled.mujoco_loop"}
-LOOP6 = "auv_mujoco.compiled.loop6"  # both engines of the 6-DOF vehicle
+# Engine name -> the module whose run_loop drives it, for every vehicle (a kernel per
+# dynamics family; imported only when used). Only the registered class itself qualifies
+# (a subclass may change the plant).
+LOOPS = {"analytic": "auv_mujoco.compiled.analytic_loop",
+         "mujoco": "auv_mujoco.compiled.mujoco_loop"}
 
 
 def loop_module(plant_engine) -> str | None:
     """The compiled loop's module for ``plant_engine``, or None if it has none."""
     name = getattr(type(plant_engine), "name", None)
-    registry = ENGINES6 if getattr(plant_engine, "dof", 3) == 6 else ENGINES
-    if name not in LOOPS or registry.get(name) is not type(plant_engine):
+    if name not in LOOPS or ENGINES.get(name) is not type(plant_engine):
         return None
-    return LOOP6 if registry is ENGINES6 else LOOPS[name]
+    return LOOPS[name]
 
 
 def _mujoco_reason(engine) -> str | None:

@@ -1,14 +1,17 @@
-"""A planar law on the 6-DOF vehicle: the paper's controller acts in the horizontal
-plane as on the planar vehicle, the depth and attitude regulator on the rest."""
+"""A planar law on a vehicle that moves out of the plane: the paper's controller acts
+in the horizontal plane as on the planar vehicle, the depth and attitude regulator on
+the rest (:func:`on_vehicle` wraps it for the vehicle that needs it)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws import control as law
+from auv_mujoco.vehicles import FREE, Vehicle
 from auv_mujoco.vehicles import PLANAR as PLANAR_VEHICLE
 
-__all__ = ["PLANAR", "SixDof"]
+__all__ = ["PLANAR", "SixDof", "on_vehicle"]
 
 PLANAR = PLANAR_VEHICLE.slots  # (x, y, psi) in eta and (u, v, r) in nu, (X, Y, N) in tau
 
@@ -36,3 +39,16 @@ class SixDof:
                                                   float(eta[4]), float(nu[2]),
                                                   float(nu[3]), float(nu[4]))
         return tau
+
+
+def on_vehicle(planar, vehicle: Vehicle):
+    """The registered planar law ``planar`` as the controller of ``vehicle``: itself
+    for a vehicle that moves in the plane only (its slots are the plane's), the
+    :class:`SixDof` wrapper for one that moves in all six (the free vehicle's slots)."""
+    if vehicle.slots == PLANAR_VEHICLE.slots:
+        return planar
+    if vehicle.slots == FREE.slots:
+        return SixDof(planar)
+    raise ConfigError("vehicle", vehicle.name,
+                      f"a vehicle moving in the plane {PLANAR_VEHICLE.slots} or in all six "
+                      f"degrees of freedom {FREE.slots} (its slots: {vehicle.slots})")

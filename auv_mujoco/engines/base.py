@@ -1,4 +1,9 @@
-"""Engine interface and registry: one closed loop, interchangeable plants."""
+"""Engine interface and registry: one closed loop, interchangeable plants, any vehicle.
+
+An engine is built for a :class:`~auv_mujoco.vehicles.Vehicle` (a value: the planar
+vehicle, the free one, or one of the user's with the same dynamics family) and picks
+its plant law from the vehicle's ``family``.
+"""
 
 from __future__ import annotations
 
@@ -9,33 +14,54 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.registry import Registry
+from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle, vehicle_named
 
-__all__ = ["ENGINES", "ENGINES6", "Engine", "make_engine", "register_engine",
-           "register_engine6"]
+__all__ = ["ENGINES", "FAMILIES", "Engine", "as_vehicle", "make_engine", "register_engine",
+           "thrust_line"]
+
+FAMILIES = ("planar", "free")  # the dynamics families every engine steps
+
+
+def as_vehicle(vehicle) -> Vehicle:
+    """A :class:`Vehicle` value as it is (a registered one or the user's), or a
+    registered vehicle's name; else a ConfigError naming ``vehicle``."""
+    if not isinstance(vehicle, Vehicle):
+        return vehicle_named(vehicle)
+    if vehicle.family not in FAMILIES:
+        raise ConfigError("vehicle", vehicle.name,
+                          "a vehicle of dynamics family " + " or ".join(map(repr, FAMILIES))
+                          + f" (its family is {vehicle.family!r})")
+    return vehicle
 
 
 class Engine:
     """A plant advanced by fixed steps with ``tau`` and ``E`` held over each step.
 
-    Subclasses write ``reset`` and ``step``; ``state()`` returns ``(eta, nu)``,
-    earth-frame pose and body-frame velocity, each shape (``dof``,): (x, y, psi) and
-    (u, v, r) for the planar vehicle, (x, y, z, phi, theta, psi) and (u, v, w, p, q, r)
-    for the 6-DOF one. ``step`` takes tau of shape (dof,), the disturbance E (X, Y, N)
-    and the earth-frame current (c_x, c_y) [m/s] or None.
+    ``vehicle``: the :class:`~auv_mujoco.vehicles.Vehicle` it steps. Subclasses write
+    ``reset`` and ``step``; ``state()`` returns ``(eta, nu)``, earth-frame pose and
+    body-frame velocity, each shape (``vehicle.dof``,), in the order of
+    ``vehicle.eta_names`` and ``vehicle.nu_names`` ((x, y, psi) and (u, v, r) for the
+    planar vehicle). ``step`` takes tau of shape (``vehicle.dof``,), the disturbance E
+    (X, Y, N) and the earth-frame current (c_x, c_y) [m/s] or None.
     """
 
     name = "engine"
-    dof = 3
     options: tuple[str, ...] = ()  # keyword options the engine accepts
 
-    def __init__(self, params: AUVParams, dt: float, **options):
+    def __init__(self, params: AUVParams, dt: float, *, vehicle=PLANAR, **options):
         unknown = set(options) - set(self.options)
         if unknown:
             key = sorted(unknown)[0]
             allowed = ", ".join(self.options) or "none"
             raise ConfigError(key, options[key], f"an option of engine {self.name!r} ({allowed})")
+        self.vehicle = as_vehicle(vehicle)
         self.params = params
         self.dt = dt
+
+    @property
+    def dof(self) -> int:
+        """The vehicle's number of degrees of freedom (``vehicle.dof``)."""
+        return self.vehicle.dof
 
     def reset(self, eta0: np.ndarray, nu0: np.ndarray) -> None:
         raise NotImplementedError
@@ -56,22 +82,31 @@ class Engine:
         return {"engine": self.name}
 
 
+def thrust_line(vehicle: Vehicle, thrust_offset) -> tuple[float, float, float]:
+    """``thrust_offset`` [m] as three floats; a non-zero one only for a vehicle that
+    models its thrust line (``"thrust_offset"`` among ``vehicle.scenario``)."""
+    offset = tuple(float(r) for r in thrust_offset)
+    if any(offset) and "thrust_offset" not in vehicle.scenario:
+        raise ConfigError("thrust_offset", offset,
+                          f"(0, 0, 0) for the {vehicle.name!r} vehicle (it models no "
+                          "thrust line off the centre of gravity)")
+    return offset
+
+
 ENGINES = Registry("engine")
 register_engine = ENGINES.register  # class decorator: @register_engine("name")
-ENGINES6 = Registry("6-DOF engine")  # the same names, for the vehicle free in 6 DOF
-register_engine6 = ENGINES6.register
 
 
-def make_engine(name: str, params: AUVParams, dt: float, *, dof: int = 3,
+def make_engine(name: str, params: AUVParams, dt: float, *, vehicle=PLANAR,
                 thrust_offset=(0.0, 0.0, 0.0), current: bool = False,
                 **options) -> Engine:
     """Build the registered engine ``name`` for the plant ``params`` and step ``dt``:
-    the planar vehicle (``dof=3``) or the 6-DOF one (``dof=6``, thrust line through
-    ``thrust_offset`` [m]). ``current``: whether the run has an ocean current."""
-    if dof == 6:
-        return ENGINES6.lookup(name)(params, dt, thrust_offset=thrust_offset,
-                                     current=current, **options)
-    engine = ENGINES.lookup(name)
-    if current:
-        options["current"] = True
-    return engine(params, dt, **options)
+    ``vehicle`` (a :class:`~auv_mujoco.vehicles.Vehicle` or a registered vehicle's
+    name) with its thrust line through ``thrust_offset`` [m] (a vehicle that models
+    one); ``current``: whether the run has an ocean current."""
+    if "dof" in options:
+        raise ConfigError("dof", options["dof"],
+                          "no dof keyword: the vehicle is vehicle= (a Vehicle or one of "
+                          + ", ".join(map(repr, VEHICLES)) + ")")
+    return ENGINES.lookup(name)(params, dt, vehicle=vehicle, thrust_offset=thrust_offset,
+                                current=current, **options)

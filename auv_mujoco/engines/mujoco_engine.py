@@ -1,15 +1,21 @@
-"""MuJoCo engine: the MJCF AUV of ``models/`` behind the analytic engine's interface.
+"""MuJoCo engine: the MJCF vehicle of ``models/`` behind the analytic engine's interface.
 
-The controller acts only through the three actuators (``data.ctrl`` = tau: surge
-force X, sway force Y [N], yaw moment N [N m], body frame, via site gear). The
-disturbance E (body frame, Eq. 33) enters as an applied body-frame force of the
-passive callback, rotated with the vehicle at every RK4 stage, exactly like ``tau``
-in the analytic model; both are held over the step. ``state()`` reads MuJoCo's own
-state: ``eta = qpos`` and ``nu = R(psi)^T qvel`` (docs/mujoco.md).
+One engine for every vehicle: the vehicle's dynamics family (``vehicle.family``) picks
+the kind of joints it moves on, and so how the model is configured, read and written
+(:class:`PlanarJoints`, :class:`FreeJoint`).
+
+The controller acts only through the vehicle's motors (``data.ctrl`` = tau, body
+frame, via site gear; ``vehicle.actuators``). The disturbance E (body frame, Eq. 33)
+and the current enter the applied terms of the passive callback
+(:mod:`auv_mujoco.laws.hydro`), evaluated at every RK4 stage exactly like ``tau`` in
+the analytic model; all are held over the step. ``state()`` reads MuJoCo's own state:
+planar, ``eta = qpos`` and ``nu = R(psi)^T qvel`` (docs/mujoco.md); free,
+``eta = (qpos[:3], ZYX Euler angles of the quaternion)`` with a continuous heading and
+``nu = (R^T qvel[:3], qvel[3:])`` (docs/six_dof.md).
 
 Options: ``hydrodynamics`` (``"table1"``, exact Table 1; ``"fluid"``, MuJoCo's fluid
 model), ``model_path`` (an MJCF with the vehicle's named elements; default
-``models/scene.xml``), ``integrator`` (MuJoCo's; ``"RK4"`` is the exact one),
+``models/`` + ``vehicle.scene``), ``integrator`` (MuJoCo's; ``"RK4"`` is the exact one),
 ``passive`` (``"auto"``, ``"compiled"`` (numba) or ``"python"`` callback), ``fluid_hull`` (a
 :class:`~auv_mujoco.mujoco.hydrodynamics.FluidHull` for the fluid mode).
 """
@@ -23,23 +29,25 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from auv_mujoco.engines.base import Engine, register_engine
+from auv_mujoco.engines.base import Engine, register_engine, thrust_line
 from auv_mujoco.errors import ConfigError, DivergenceError
-from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
-from auv_mujoco.laws.vehicle import kinematics, to_body
+from auv_mujoco.laws import free as free_law
+from auv_mujoco.laws.hydro import DISTURBANCE, FREE_CURRENT, FREE_DISTURBANCE
+from auv_mujoco.laws.planar import kinematics, to_body
 from auv_mujoco.mujoco import capi
+from auv_mujoco.mujoco.free import FREE_HYDRODYNAMICS, configure_free, resolve_free_ids
 from auv_mujoco.mujoco.hydrodynamics import (
-    DISTURBANCE,
     HYDRODYNAMICS,
     FluidHull,
     configure,
     configure_table1_current,
 )
-from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
+from auv_mujoco.mujoco.model import load_model, resolve_ids, scene_path
 from auv_mujoco.mujoco.passive import CALLBACKS, PassiveForces
 from auv_mujoco.validation import check_choice
+from auv_mujoco.vehicles import PLANAR
 
-__all__ = ["INTEGRATORS", "MujocoEngine"]
+__all__ = ["INTEGRATORS", "JOINTS", "FreeJoint", "MujocoEngine", "PlanarJoints"]
 
 INTEGRATORS = {
     "RK4": mujoco.mjtIntegrator.mjINT_RK4,
@@ -68,9 +76,127 @@ def _hull(value) -> FluidHull | None:
     raise ConfigError("fluid_hull", value, "None or a FluidHull(semi_axes, fluidcoef)")
 
 
+class PlanarJoints:
+    """The planar family's joints: slides ``x``, ``y`` and hinge ``yaw`` (earth frame),
+    configured by :mod:`auv_mujoco.mujoco.hydrodynamics`; coefficients laid out as
+    ``COEF_NAMES`` (``FREE_COEF_NAMES`` in a current, ``table1`` mode)."""
+
+    hydrodynamics_modes = HYDRODYNAMICS
+
+    @staticmethod
+    def configure(engine, params) -> np.ndarray:
+        engine.ids = resolve_ids(engine.model, engine.model_path)
+        if engine.with_current and engine.hydrodynamics == "table1":
+            return configure_table1_current(engine.model, engine.ids, params)
+        return configure(engine.hydrodynamics, engine.model, engine.ids, params)
+
+    @staticmethod
+    def passive_current(engine) -> bool:
+        """Whether the applied terms carry the current (table1 mode in a current)."""
+        return engine.with_current and engine.hydrodynamics == "table1"
+
+    @staticmethod
+    def views(engine) -> None:
+        coef = engine.forces.coefficients
+        current = engine.forces.vehicle == capi.PLANAR_CURRENT
+        engine._disturbance = coef[FREE_DISTURBANCE if current else DISTURBANCE]  # views
+        engine._current = coef[FREE_CURRENT] if current else None
+        acts = engine.ids.actuators
+        engine._ctrl = (engine.data.ctrl[: 3] if acts == (0, 1, 2) else None)
+        engine._qpos, engine._qvel = engine.data.qpos, engine.data.qvel  # fixed buffers
+        engine._qpos_adr = engine.ids.qpos
+        engine._dof_adr = engine.ids.dof
+
+    @staticmethod
+    def reset(engine, eta0, nu0) -> None:
+        eta0 = np.asarray(eta0, dtype=float)
+        nu0 = np.asarray(nu0, dtype=float)
+        w = kinematics(float(eta0[2]), float(nu0[0]), float(nu0[1]), float(nu0[2]))
+        for k in range(3):
+            engine.data.qpos[engine._qpos_adr[k]] = eta0[k]
+            engine.data.qvel[engine._dof_adr[k]] = w[k]
+        engine.apply((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+    @staticmethod
+    def state(engine) -> tuple[np.ndarray, np.ndarray]:
+        q, w = engine._qpos, engine._qvel
+        ix, iy, iyaw = engine._qpos_adr
+        dx, dy, dyaw = engine._dof_adr
+        psi = q.item(iyaw)
+        u, v = to_body(psi, w.item(dx), w.item(dy))
+        return np.array((q.item(ix), q.item(iy), psi)), np.array((u, v, w.item(dyaw)))
+
+    @staticmethod
+    def set_current(engine, current) -> None:
+        if engine.hydrodynamics == "fluid":
+            engine.model.opt.wind[:2] = current
+        if engine._current is not None:
+            engine._current[:] = current
+        elif engine.hydrodynamics != "fluid" and (current[0] != 0.0 or current[1] != 0.0):
+            raise ConfigError("current", tuple(current),
+                              "still water for an engine built without a current")
+
+
+class FreeJoint:
+    """The free family's joint: one free joint (position, quaternion), configured by
+    :mod:`auv_mujoco.mujoco.free`; coefficients laid out as ``FREE_COEF_NAMES``."""
+
+    hydrodynamics_modes = FREE_HYDRODYNAMICS
+
+    @staticmethod
+    def configure(engine, params) -> np.ndarray:
+        engine.ids = resolve_free_ids(engine.model, engine.model_path)
+        return configure_free(engine.hydrodynamics, engine.model, engine.ids, params,
+                              engine.thrust_offset)
+
+    @staticmethod
+    def passive_current(engine) -> bool:
+        return False  # the free layout always holds the current
+
+    @staticmethod
+    def views(engine) -> None:
+        coef = engine.forces.coefficients
+        engine._disturbance = coef[FREE_DISTURBANCE]  # views
+        engine._current = coef[FREE_CURRENT]
+        acts = engine.ids.actuators
+        engine._ctrl = engine.data.ctrl[:6] if acts == tuple(range(6)) else None
+        a, d = engine.ids.qpos, engine.ids.dof
+        engine._qpos, engine._qvel = engine.data.qpos[a: a + 7], engine.data.qvel[d: d + 6]
+        engine._s = np.zeros(12)  # (eta, nu); _s[5] the previous heading
+
+    @staticmethod
+    def reset(engine, eta0, nu0) -> None:
+        eta0 = [float(x) for x in eta0]
+        nu0 = [float(x) for x in nu0]
+        q = free_law.quaternion(eta0[3], eta0[4], eta0[5])
+        engine._qpos[:3] = eta0[:3]
+        engine._qpos[3:] = q
+        engine._qvel[:3] = free_law.to_earth(free_law.rotation(*q), *nu0[:3])
+        engine._qvel[3:] = nu0[3:]
+        engine._s[5] = eta0[5]
+        engine.apply(np.zeros(6), (0.0, 0.0, 0.0), (0.0, 0.0))
+
+    @staticmethod
+    def state(engine) -> tuple[np.ndarray, np.ndarray]:
+        s = engine._s
+        free_law.observe(engine.data.qpos, engine.ids.qpos, engine.data.qvel, engine.ids.dof, s)
+        return s[:6].copy(), s[6:].copy()
+
+    @staticmethod
+    def set_current(engine, current) -> None:
+        # the applied terms' input and MuJoCo's wind (the fluid model's medium velocity;
+        # no effect in table1 mode, whose medium has no density)
+        engine._current[:] = current
+        engine.model.opt.wind[:2] = current
+
+
+JOINTS = {"planar": PlanarJoints, "free": FreeJoint}  # by dynamics family
+
+
 @register_engine("mujoco")
 class MujocoEngine(Engine):
-    """The planar AUV in MuJoCo; ``model`` and ``data`` are public for renderers."""
+    """The vehicle in MuJoCo; ``model`` and ``data`` are public for renderers,
+    ``joints`` the family's :class:`PlanarJoints` or :class:`FreeJoint`."""
 
     options = tuple(_DEFAULTS)
     option_defaults = _DEFAULTS
@@ -79,6 +205,7 @@ class MujocoEngine(Engine):
     # Options that choose how the same numbers are computed (the passive callback in
     # Python or compiled): not part of a run's identity (its RunConfig and hash).
     implementation_options = ("passive",)
+    hydrodynamics_modes = HYDRODYNAMICS  # every family's: "table1", "fluid"
 
     @classmethod
     def check_options(cls, options: dict) -> None:
@@ -93,60 +220,39 @@ class MujocoEngine(Engine):
         if path is not None and (not isinstance(path, (str, Path)) or not Path(path).is_file()):
             raise ConfigError("model_path", path, "None or the path of an MJCF file")
 
-    dof = 3
-    default_model = DEFAULT_MODEL
-    hydrodynamics_modes = HYDRODYNAMICS
-
-    def __init__(self, params, dt, *, current: bool = False, **options):
-        super().__init__(params, dt, **options)
+    def __init__(self, params, dt, *, vehicle=PLANAR, thrust_offset=(0.0, 0.0, 0.0),
+                 current: bool = False, **options):
+        super().__init__(params, dt, vehicle=vehicle, **options)
+        self.joints = joints = JOINTS[self.vehicle.family]
+        self.thrust_offset = thrust_line(self.vehicle, thrust_offset)
         self.with_current = bool(current)
         opts = {**_DEFAULTS, **options}
         self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"],
-                                          self.hydrodynamics_modes)
+                                          joints.hydrodynamics_modes)
         self.integrator = check_choice("integrator", opts["integrator"], INTEGRATORS)
         passive = check_choice("passive", opts["passive"], CALLBACKS)
         hull = _hull(opts["fluid_hull"])
         if opts["model_path"] is not None and not isinstance(opts["model_path"], (str, Path)):
             raise ConfigError("model_path", opts["model_path"], "None or a file path (a string)")
-        self.model_path = Path(self.default_model if opts["model_path"] is None
+        self.model_path = Path(scene_path(self.vehicle) if opts["model_path"] is None
                                else opts["model_path"])
         self.hull = hull
         self.model = load_model(self.model_path,
                                 hull_size=None if hull is None else hull.semi_axes,
                                 hull_fluidcoef=None if hull is None else hull.fluidcoef)
-        coefficients = self._configure(params)
+        coefficients = joints.configure(self, params)
         self.model.opt.timestep = dt
         self.model.opt.integrator = INTEGRATORS[self.integrator]
         self.data = mujoco.MjData(self.model)
         mujoco.mj_setConst(self.model, self.data)
         self.forces = PassiveForces(self.data, self.ids, coefficients, kind=passive,
-                                    current=self.with_current and self.dof == 3
-                                    and self.hydrodynamics == "table1")
-        self._views()
+                                    current=joints.passive_current(self))
+        joints.views(self)
         self._t_prev = 0.0
         self._sessions = 0
         # Live view of MuJoCo's warning counters: it ignores a bad ctrl and resets mjData
         # on a bad qpos/qvel/qacc with a warning only, so any warning ends the run.
         self._warnings = self.data.warning.number
-
-    def _configure(self, params) -> np.ndarray:
-        """Resolve the vehicle's elements (``self.ids``) and write ``params`` into the
-        model; return the applied terms' coefficients."""
-        self.ids = resolve_ids(self.model, self.model_path)
-        if self.with_current and self.hydrodynamics == "table1":
-            return configure_table1_current(self.model, self.ids, params)
-        return configure(self.hydrodynamics, self.model, self.ids, params)
-
-    def _views(self) -> None:
-        coef = self.forces.coefficients
-        current = self.forces.vehicle == capi.PLANAR_CURRENT
-        self._disturbance = coef[DISTURBANCE6 if current else DISTURBANCE]  # views
-        self._current = coef[CURRENT6] if current else None
-        acts = self.ids.actuators
-        self._ctrl = (self.data.ctrl[: 3] if acts == (0, 1, 2) else None)
-        self._qpos, self._qvel = self.data.qpos, self.data.qvel  # views, fixed buffers
-        self._qpos_adr = self.ids.qpos
-        self._dof_adr = self.ids.dof
 
     @contextlib.contextmanager
     def session(self):
@@ -160,29 +266,19 @@ class MujocoEngine(Engine):
                 self._sessions -= 1
 
     def reset(self, eta0, nu0) -> None:
-        """Start from earth-frame pose ``eta0`` and body-frame velocity ``nu0``."""
+        """Start from earth-frame pose ``eta0`` and body-frame velocity ``nu0`` (the
+        vehicle's own state: ``vehicle.eta_names``, ``vehicle.nu_names``)."""
         if self.ids.home_key >= 0:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.ids.home_key)
         else:
             mujoco.mj_resetData(self.model, self.data)
-        eta0 = np.asarray(eta0, dtype=float)
-        nu0 = np.asarray(nu0, dtype=float)
-        w = kinematics(float(eta0[2]), float(nu0[0]), float(nu0[1]), float(nu0[2]))
-        for k in range(3):
-            self.data.qpos[self._qpos_adr[k]] = eta0[k]
-            self.data.qvel[self._dof_adr[k]] = w[k]
-        self.apply((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self.joints.reset(self, eta0, nu0)
         self.forward()
         self._t_prev = self.data.time
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(eta, nu)``: earth-frame pose from qpos, body velocity R(psi)^T qvel."""
-        q, w = self._qpos, self._qvel
-        ix, iy, iyaw = self._qpos_adr
-        dx, dy, dyaw = self._dof_adr
-        psi = q.item(iyaw)
-        u, v = to_body(psi, w.item(dx), w.item(dy))
-        return np.array((q.item(ix), q.item(iy), psi)), np.array((u, v, w.item(dyaw)))
+        """``(eta, nu)``: earth-frame pose and body velocity, read from MuJoCo's state."""
+        return self.joints.state(self)
 
     def apply(self, tau, disturbance, current=None) -> None:
         """Set ``tau`` on the actuators (data.ctrl), hold ``E`` for the applied terms and
@@ -197,14 +293,10 @@ class MujocoEngine(Engine):
 
     def set_current(self, current) -> None:
         """Hold the earth-frame current ``(c_x, c_y)`` [m/s]: MuJoCo's ``wind`` (the
-        medium's velocity) for the fluid model, the applied terms' input otherwise."""
-        if self.hydrodynamics == "fluid":
-            self.model.opt.wind[:2] = current
-        if self._current is not None:
-            self._current[:] = current
-        elif self.hydrodynamics != "fluid" and (current[0] != 0.0 or current[1] != 0.0):
-            raise ConfigError("current", tuple(current),
-                              "still water for an engine built without a current")
+        medium's velocity) for the fluid model, the applied terms' input where they
+        hold one (refused, non-zero, for an engine built without a current that has
+        nowhere to put it)."""
+        self.joints.set_current(self, current)
 
     def step(self, tau, disturbance, current=None) -> None:
         """One ``mj_step`` of ``dt`` with ``tau`` (actuators), ``E`` (applied) and the
@@ -246,9 +338,12 @@ class MujocoEngine(Engine):
                               reason)
 
     def metadata(self) -> dict:
-        return {"engine": self.name, "hydrodynamics": self.hydrodynamics,
+        info = {"engine": self.name, "hydrodynamics": self.hydrodynamics,
                 "model_path": str(self.model_path), "integrator": self.integrator,
                 "passive": self.forces.kind, "timestep": self.model.opt.timestep,
                 "fluid_hull": None if self.hull is None else
                 {"semi_axes": list(self.hull.semi_axes),
                  "fluidcoef": list(self.hull.fluidcoef)}}
+        if "thrust_offset" in self.vehicle.scenario:
+            info.update(dof=self.vehicle.dof, thrust_offset=list(self.thrust_offset))
+        return info

@@ -1,9 +1,10 @@
 """The laws, each written once: numba functions that Python calls too.
 
 Every law of the model and the controllers lives here as a scalar function: the plant
-(Eqs. 1-7, RK4: :mod:`.vehicle`), the references (:mod:`.reference`), the
+laws of the two dynamics families (the planar vehicle's Eqs. 1-7 with RK4,
+:mod:`.planar`; the free vehicle's 6-DOF body with quaternion attitude, :mod:`.free`), the references (:mod:`.reference`), the
 Grünwald–Letnikov pending sum (:mod:`.gl`), the FSMC / hybrid / PD laws
-(:mod:`.control`) and the MuJoCo applied terms (:mod:`.hydro`). The readable classes
+(:mod:`.control`) and the MuJoCo applied terms of both families (:mod:`.hydro`). The readable classes
 (``dynamics``, ``engines.analytic``, ``controllers``, ``reference``, ``fractional``,
 ``mujoco.hydrodynamics``) call them, and the compiled loops inline them, so both paths
 run the same operations in the same order. Parameters travel as named records

@@ -33,11 +33,11 @@ from auv_mujoco.laws.options import (
     TAU,
 )
 from auv_mujoco.laws.reference import reference_xy
-from auv_mujoco.laws.vehicle import earth_a0, state_ok, to_body
-from auv_mujoco.laws.vehicle6 import state_ok as state6_ok
+from auv_mujoco.laws.free import state_ok as free_state_ok
+from auv_mujoco.laws.planar import earth_a0, state_ok, to_body
 
 __all__ = ["a_continuous", "a_discrete", "a_paper", "attitude_tau", "clip", "hybrid_force",
-           "offset", "pd_tau", "recorded_tau", "recorded_tau6", "sign", "sliding_force",
+           "offset", "pd_tau", "recorded_tau", "recorded_tau_free", "sign", "sliding_force",
            "sliding_tau", "surface", "switching_force", "tau", "to_body", "tracking",
            "yaw_and_limits", "yaw_hold"]
 
@@ -247,7 +247,7 @@ def attitude_tau(law, z, phi, theta, w, wp, wq):
 
 
 @law
-def recorded_tau6(n, t, s, lim, p, law, path, mem, op, op_paper, eta, nu, out, xp):
+def recorded_tau_free(n, t, s, lim, p, law, path, mem, op, op_paper, eta, nu, out, xp):
     """Row n of a 6-DOF compiled loop: record ``s`` = (eta, nu) (12), check it, compute
     the planar law on (x, y, psi, u, v, r) (in the scratch ``xp``) and the depth and
     attitude regulator, record tau (6) and check it. Returns ``(status, X, Y, Z, K, M,
@@ -255,7 +255,7 @@ def recorded_tau6(n, t, s, lim, p, law, path, mem, op, op_paper, eta, nu, out, x
     for i in range(6):
         eta[n, i] = s[i]
         nu[n, i] = s[6 + i]
-    if not state6_ok(s, lim):
+    if not free_state_ok(s, lim):
         return STATE, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     xp[0], xp[1], xp[2], xp[3], xp[4], xp[5] = s[0], s[1], s[5], s[6], s[7], s[11]
     t_x, t_y, t_n = tau(n, t[n], xp, p, law, path, mem, op, op_paper)

@@ -18,8 +18,8 @@ from auv_mujoco.laws.options import (
 )
 
 __all__ = ["GLArrays", "LawParams", "Limits", "MEMORY_DTYPE", "PathParams", "Vehicle",
-           "gl_arrays", "law_params", "limits", "new_memory", "path_params", "vehicle",
-           "vehicle6"]
+           "free_vehicle", "gl_arrays", "law_params", "limits", "new_memory", "path_params",
+           "vehicle"]
 
 # Mass terms m_u, m_v, m_r and the damping d_i = lin_i + quad_i |nu_i| (Table 1, Eq. 2).
 Vehicle = namedtuple("Vehicle", "m_u m_v m_r lin_u lin_v lin_r quad_u quad_v quad_r")
@@ -44,16 +44,16 @@ MEMORY_DTYPE = np.dtype([(name, np.float64) for name in (
 
 
 def vehicle(params) -> Vehicle:
-    """The record of an ``AUVParams``."""
+    """The planar vehicle's plant record of an ``AUVParams`` (:mod:`.planar`)."""
     lin, quad = params.linear_damping, params.quadratic_damping
     return Vehicle(float(params.m_u), float(params.m_v), float(params.m_r),
                    *map(float, lin), *map(float, quad))
 
 
-def vehicle6(params, thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
-    """The 6-DOF vehicle of an ``AUVParams`` as the float vector of
-    :data:`~.vehicle6.P6_NAMES`, the thrust line through ``thrust_offset`` [m]."""
-    from auv_mujoco.laws.vehicle6 import P6_NAMES
+def free_vehicle(params, thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """The free vehicle's plant record of an ``AUVParams``: the float vector of
+    :data:`~.free.PARAM_NAMES`, the thrust line through ``thrust_offset`` [m]."""
+    from auv_mujoco.laws.free import PARAM_NAMES
 
     added = (-params.X_udot, -params.Y_vdot, -params.Z_wdot,
              -params.K_pdot, -params.M_qdot, -params.N_rdot)
@@ -75,7 +75,7 @@ def vehicle6(params, thrust_offset=(0.0, 0.0, 0.0)) -> np.ndarray:
         "thrust_x": thrust_offset[0], "thrust_y": thrust_offset[1],
         "thrust_z": thrust_offset[2],
     }
-    return np.array([float(values[name]) for name in P6_NAMES])
+    return np.array([float(values[name]) for name in PARAM_NAMES])
 
 
 def path_params(kind: str, **values: float) -> PathParams:

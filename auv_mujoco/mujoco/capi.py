@@ -8,7 +8,7 @@ them is here.
 vehicles stepping at once, in any threads: it looks the ``mjData`` it is called with up
 in :data:`TABLE`, a fixed table of rows ``(mjData address, 8 buffer addresses, Python
 hook, vehicle)``: for the planar vehicle ``&qpos[yaw], &qvel[x, y, yaw],
-&qfrc_passive[x, y, yaw], &coefficients[0]``, for the 6-DOF vehicle (:data:`FREE`)
+&qfrc_passive[x, y, yaw], &coefficients[0]``, for the free vehicle (:data:`FREE`)
 ``&qpos[free], &qvel[free], &qfrc_passive[free]``, unused, ``&coefficients[0]``;
 and leaves any other mjData
 untouched (MuJoCo's compiler, for one, steps mjData of its own). A vehicle holds a row
@@ -50,8 +50,13 @@ import threading
 import mujoco
 import numpy as np
 
-from auv_mujoco.laws.hydro import COEF_NAMES, applied_force, applied_force_current
-from auv_mujoco.laws.hydro6 import COEF6_NAMES, applied_force6
+from auv_mujoco.laws.hydro import (
+    COEF_NAMES,
+    FREE_COEF_NAMES,
+    applied_force,
+    applied_force_current,
+    applied_force_free,
+)
 
 __all__ = ["CAPACITY", "FREE", "HOOK", "PLANAR", "ROW", "TABLE", "active_vehicles", "address",
            "c_call", "last_warning", "passive_hook", "warnings_captured"]
@@ -209,11 +214,11 @@ def _compiled():
 
     f64_at, i64_at, call = _intrinsics()
     table_address, row_size, n_total = _TABLE_ADDRESS, ROW, (CAPACITY + 1) * ROW
-    n_coef, n_coef6 = len(COEF_NAMES), len(COEF6_NAMES)
+    n_coef, n_coef_free = len(COEF_NAMES), len(FREE_COEF_NAMES)
 
     @numba.cfunc(types.void(types.int64, types.int64), nopython=True)
     def _passive(model, data):
-        """Adds ``laws.hydro.applied_force`` or ``laws.hydro6.applied_force6`` (the
+        """Adds ``laws.hydro.applied_force`` or ``laws.hydro.applied_force_free`` (the
         functions themselves) to qfrc_passive."""
         table = numba.carray(i64_at(table_address), n_total)
         b = 0
@@ -228,8 +233,8 @@ def _compiled():
         if table[b + 9] != 0:  # a Python hook for this vehicle
             call(table[b + 9], model, data)
             return
-        if table[b + 10] == 1:  # FREE: the 6-DOF vehicle
-            applied_force6(numba.carray(f64_at(table[b + 8]), n_coef6),
+        if table[b + 10] == 1:  # FREE: the free vehicle
+            applied_force_free(numba.carray(f64_at(table[b + 8]), n_coef_free),
                            numba.carray(f64_at(table[b + 1]), 7),
                            numba.carray(f64_at(table[b + 2]), 6),
                            numba.carray(f64_at(table[b + 3]), 6))
@@ -239,8 +244,8 @@ def _compiled():
         w_y = numba.carray(f64_at(table[b + 3]), 1)[0]
         r = numba.carray(f64_at(table[b + 4]), 1)[0]
         if table[b + 10] == 2:  # PLANAR_CURRENT
-            f_x, f_y, f_n = applied_force_current(numba.carray(f64_at(table[b + 8]), n_coef6),
-                                                  psi, w_x, w_y, r)
+            f_x, f_y, f_n = applied_force_current(
+                numba.carray(f64_at(table[b + 8]), n_coef_free), psi, w_x, w_y, r)
         else:
             f_x, f_y, f_n = applied_force(numba.carray(f64_at(table[b + 8]), n_coef),
                                           psi, w_x, w_y, r)

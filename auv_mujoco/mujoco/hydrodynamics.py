@@ -1,4 +1,5 @@
-"""How the hydrodynamics reach MuJoCo: the ``table1`` split and the ``fluid`` medium.
+"""How the planar vehicle's hydrodynamics reach MuJoCo: the ``table1`` split and the
+``fluid`` medium (the free vehicle's: :mod:`.free`).
 
 Frames: ``nu = (u, v, r)`` body frame, ``qvel = (x_dot, y_dot, r)`` earth frame,
 ``nu_xy = R2(psi)^T qvel_xy`` (Eq. 1). MuJoCo integrates
@@ -30,9 +31,14 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from auv_mujoco.laws.hydro import COEF_NAMES, DISTURBANCE, applied_force, applied_force_current
-from auv_mujoco.laws.hydro6 import EXTRA_NAMES
-from auv_mujoco.laws.records import vehicle6
+from auv_mujoco.laws.hydro import (
+    COEF_NAMES,
+    DISTURBANCE,
+    FREE_EXTRA_NAMES,
+    applied_force,
+    applied_force_current,
+)
+from auv_mujoco.laws.records import free_vehicle
 from auv_mujoco.mujoco.model import VehicleIds
 from auv_mujoco.params import AUVParams
 from auv_mujoco.validation import check_vector
@@ -167,7 +173,7 @@ def configure_table1_current(model, ids, params: AUVParams) -> np.ndarray:
     """``table1`` in a current: the inertia native as in :func:`configure_table1`, no
     native damping (it would act on the absolute velocity); every hydrodynamic term is
     applied by :func:`applied_force_current` with the relative velocity. Returns its
-    coefficients (laid out as ``COEF6_NAMES``; the current is held in them)."""
+    coefficients (laid out as ``FREE_COEF_NAMES``; the current is held in them)."""
     split = table1_split(params)
     a = split.armature_xy
     _set_vehicle(model, ids, params, armature=(a, a, split.armature_yaw),
@@ -175,7 +181,8 @@ def configure_table1_current(model, ids, params: AUVParams) -> np.ndarray:
                  medium=FluidMedium(0.0, 0.0))
     extra = {"m_ref": split.m_ref, "s_u": split.gear[0], "s_v": split.gear[1], "s_w": 1.0,
              "table1": 1.0}
-    return np.concatenate([vehicle6(params), [extra.get(n, 0.0) for n in EXTRA_NAMES]])
+    return np.concatenate([free_vehicle(params),
+                           [extra.get(n, 0.0) for n in FREE_EXTRA_NAMES]])
 
 
 HYDRODYNAMICS = {"table1": configure_table1, "fluid": configure_fluid}

@@ -1,4 +1,5 @@
-"""Loading the MJCF vehicle and resolving its elements by name, once (docs/mujoco.md).
+"""Loading the MJCF vehicles (:func:`scene_path`) and resolving the planar vehicle's
+elements by name, once (docs/mujoco.md; the free vehicle's: :mod:`.free`).
 
 ``models/auv.xml`` is the vehicle, ``models/scene.xml`` includes it and adds the seabed,
 light, cameras and markers. Every element the engine touches is reached by name:
@@ -27,6 +28,7 @@ __all__ = [
     "load_model",
     "object_id",
     "resolve_ids",
+    "scene_path",
 ]
 
 def _models_dir() -> Path:
@@ -43,6 +45,13 @@ def _models_dir() -> Path:
 MODELS_DIR = _models_dir()
 DEFAULT_MODEL = MODELS_DIR / "scene.xml"
 VEHICLE_MODEL = MODELS_DIR / "auv.xml"
+
+
+def scene_path(vehicle) -> Path:
+    """The MJCF scene of a :class:`~auv_mujoco.vehicles.Vehicle` (``vehicle.scene``
+    under :data:`MODELS_DIR`): the MuJoCo engine's default model for it."""
+    return MODELS_DIR / vehicle.scene
+
 
 JOINT_NAMES = ("x", "y", "yaw")
 ACTUATOR_NAMES = ("surge", "sway", "yaw_moment")

@@ -21,13 +21,15 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.laws.hydro6 import COEF6_NAMES, DISTURBANCE6, applied_force6
 from auv_mujoco.mujoco import capi
-from auv_mujoco.mujoco.hydrodynamics import (
+from auv_mujoco.laws.hydro import (
     COEF_NAMES,
     DISTURBANCE,
+    FREE_COEF_NAMES,
+    FREE_DISTURBANCE,
     applied_force,
     applied_force_current,
+    applied_force_free,
 )
 
 __all__ = ["CALLBACKS", "PassiveForces", "resolve_kind"]
@@ -46,7 +48,7 @@ def resolve_kind(kind: str) -> str:
 class PassiveForces:
     """Applied terms for one mjData: the planar vehicle's (``ids`` a
     :class:`~.model.VehicleIds`, ``coefficients`` laid out as ``COEF_NAMES``) or the
-    6-DOF vehicle's (a :class:`~.vehicle6.Vehicle6Ids`, ``COEF6_NAMES``).
+    free vehicle's (a :class:`~.free.FreeIds`, ``FREE_COEF_NAMES``).
 
     ``kind="compiled"`` (or ``"auto"``) uses the callback of :mod:`capi` (no Python per
     stage); ``"python"`` calls the same law, :func:`applied_force`, from Python per stage
@@ -61,7 +63,7 @@ class PassiveForces:
         self.kind = resolve_kind(kind)
         self.vehicle = (capi.FREE if isinstance(ids.dof, int) else
                         capi.PLANAR_CURRENT if current else capi.PLANAR)
-        names = COEF_NAMES if self.vehicle == capi.PLANAR else COEF6_NAMES
+        names = COEF_NAMES if self.vehicle == capi.PLANAR else FREE_COEF_NAMES
         self.coefficients = np.array(coefficients, dtype=np.float64)
         if self.coefficients.shape != (len(names),):
             raise ConfigError("coefficients", f"shape {self.coefficients.shape}",
@@ -87,7 +89,7 @@ class PassiveForces:
     def set_disturbance(self, disturbance) -> None:
         """Hold the body-frame disturbance E [N, N, N m] over the next step."""
         self.coefficients[DISTURBANCE if self.vehicle == capi.PLANAR
-                          else DISTURBANCE6] = disturbance
+                          else FREE_DISTURBANCE] = disturbance
 
     def _python_hook(self, model_address: int, data_address: int) -> None:
         """Called by the compiled callback for this mjData only; an exception (Ctrl-C
@@ -96,7 +98,7 @@ class PassiveForces:
             data = self.data
             if self.vehicle == capi.FREE:
                 a, d = self.ids.qpos, self.ids.dof
-                applied_force6(self.coefficients, data.qpos[a: a + 7], data.qvel[d: d + 6],
+                applied_force_free(self.coefficients, data.qpos[a: a + 7], data.qvel[d: d + 6],
                                data.qfrc_passive[d: d + 6])
                 return
             ix, iy, iyaw = self.ids.dof

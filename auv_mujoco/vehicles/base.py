@@ -35,7 +35,12 @@ class Vehicle:
     (``hydrodynamics="fluid"``: the rigid body and, free, the restoring terms);
     ``scenario``, ``gains``: the :class:`~auv_mujoco.scenario.Scenario` and
     :class:`~auv_mujoco.controllers.ControllerGains` fields that exist for this vehicle
-    only (the option table refuses them on another); ``description``: one line.
+    only (the option table refuses them on another); ``description``: one line;
+    ``family``: its dynamics family, the one key the physics layers select by: the plant
+    law (``"planar"``: Eq. 2, :mod:`auv_mujoco.laws.planar`; ``"free"``: Fossen's 6-DOF
+    body with quaternion attitude, :mod:`auv_mujoco.laws.free`), the kind of MJCF joints
+    it moves on (planar: slides ``x``, ``y`` and hinge ``yaw``; free: one free joint)
+    and the compiled kernels that step it.
     """
 
     name: str
@@ -49,6 +54,7 @@ class Vehicle:
     scenario: tuple[str, ...] = ()
     gains: tuple[str, ...] = ()
     description: str = ""
+    family: str = "planar"
 
     def __post_init__(self):
         if len(self.slots) != self.dof or len(self.actuators) != self.dof:

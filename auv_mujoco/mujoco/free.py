@@ -1,5 +1,7 @@
-"""The 6-DOF MuJoCo vehicle (``models/auv6.xml``): its elements and how its
-hydrodynamics reach MuJoCo (docs/six_dof.md).
+"""The free vehicle in MuJoCo (one free joint; ``models/auv6.xml``, the MJCF of
+:data:`~auv_mujoco.vehicles.FREE`): its elements and how its hydrodynamics reach
+MuJoCo (docs/six_dof.md). The planar vehicle's counterparts are :mod:`.model`
+(``resolve_ids``) and :mod:`.hydrodynamics` (``configure``).
 
 Frames: the free joint's ``qvel`` is (earth-frame velocity of the centre of gravity,
 body-frame angular velocity); ``nu = (R^T qvel[:3], qvel[3:])``. MuJoCo's inertia is
@@ -8,7 +10,7 @@ translations (they are earth axes) and the rotational added inertia ``-K_pdot``,
 ``-M_qdot``, ``-N_rdot`` on the rotations (body axes). In ``table1`` mode the
 remaining anisotropic added mass is carried by scaling every body-frame force along
 axis i by ``s_i = m_ref / m_i`` (the motors' gears and the applied terms of
-:mod:`auv_mujoco.laws.hydro6`). A motor force acts on the thrust line through site
+:func:`auv_mujoco.laws.hydro.applied_force_free`). A motor force acts on the thrust line through site
 ``thruster``; since MuJoCo's moment of the scaled force ``s_i F`` is ``s_i r x F``, the
 motor's torque gear adds ``(1 - s_i) r x e_i`` so the moment stays ``r x F``. In
 ``fluid`` mode MuJoCo's fluid model on geom ``hull`` gives the hydrodynamics.
@@ -21,26 +23,24 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from auv_mujoco.laws.hydro6 import COEF6_NAMES, EXTRA_NAMES
-from auv_mujoco.laws.records import vehicle6
+from auv_mujoco.laws.hydro import FREE_COEF_NAMES, FREE_EXTRA_NAMES
+from auv_mujoco.laws.records import free_vehicle
 from auv_mujoco.mujoco.hydrodynamics import FLUID, FluidMedium
-from auv_mujoco.mujoco.model import BODY_NAME, HULL_NAME, MODELS_DIR, THRUSTER_SITE, object_id
+from auv_mujoco.mujoco.model import BODY_NAME, HULL_NAME, THRUSTER_SITE, object_id
 from auv_mujoco.params import AUVParams
+from auv_mujoco.vehicles import FREE
 
-__all__ = ["ACTUATOR6_NAMES", "DEFAULT_MODEL6", "HYDRODYNAMICS6", "VEHICLE6_MODEL",
-           "Vehicle6Ids", "configure6", "resolve_ids6", "table1_scales"]
+__all__ = ["FREE_HYDRODYNAMICS", "FreeIds", "configure_free", "resolve_free_ids",
+           "table1_scales"]
 
-DEFAULT_MODEL6 = MODELS_DIR / "scene6.xml"
-VEHICLE6_MODEL = MODELS_DIR / "auv6.xml"
-JOINT6 = "free"
+FREE_JOINT = "free"
 BUOYANCY_SITE = "buoyancy"
-ACTUATOR6_NAMES = ("surge", "sway", "heave", "roll_moment", "pitch_moment", "yaw_moment")
-HYDRODYNAMICS6 = ("table1", "fluid")
+FREE_HYDRODYNAMICS = ("table1", "fluid")
 
 
 @dataclasses.dataclass(frozen=True)
-class Vehicle6Ids:
-    """Indices of the 6-DOF vehicle's elements: ``qpos``/``dof`` are the free joint's
+class FreeIds:
+    """Indices of the free vehicle's elements: ``qpos``/``dof`` are the free joint's
     first addresses in qpos (7 values) and qvel (6); ``actuators`` the six motors."""
 
     body: int
@@ -54,23 +54,24 @@ class Vehicle6Ids:
     home_key: int
 
 
-def resolve_ids6(model: mujoco.MjModel, path="model") -> Vehicle6Ids:
-    """Resolve the 6-DOF vehicle's elements by name and check the joint is free."""
+def resolve_free_ids(model: mujoco.MjModel, path="model") -> FreeIds:
+    """Resolve the free vehicle's elements by name (its motors:
+    ``FREE.actuators``) and check the joint is free."""
     from auv_mujoco.errors import ConfigError
 
     path = str(path)
     obj = mujoco.mjtObj
-    joint = object_id(model, obj.mjOBJ_JOINT, JOINT6, path)
+    joint = object_id(model, obj.mjOBJ_JOINT, FREE_JOINT, path)
     if model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
-        raise ConfigError("model_path", path, f"joint {JOINT6!r} of type FREE")
-    return Vehicle6Ids(
+        raise ConfigError("model_path", path, f"joint {FREE_JOINT!r} of type FREE")
+    return FreeIds(
         body=object_id(model, obj.mjOBJ_BODY, BODY_NAME, path),
         hull=object_id(model, obj.mjOBJ_GEOM, HULL_NAME, path),
         thruster=object_id(model, obj.mjOBJ_SITE, THRUSTER_SITE, path),
         buoyancy=object_id(model, obj.mjOBJ_SITE, BUOYANCY_SITE, path),
         joint=joint, qpos=int(model.jnt_qposadr[joint]), dof=int(model.jnt_dofadr[joint]),
         actuators=tuple(object_id(model, obj.mjOBJ_ACTUATOR, n, path)
-                        for n in ACTUATOR6_NAMES),
+                        for n in FREE.actuators),
         home_key=int(mujoco.mj_name2id(model, obj.mjOBJ_KEY, "home")))
 
 
@@ -82,7 +83,7 @@ def table1_scales(params: AUVParams) -> tuple[float, tuple[float, float, float]]
     return m_ref, tuple(m_ref / m for m in masses)
 
 
-def _set(model, ids: Vehicle6Ids, params: AUVParams, thrust_offset, *, m_ref, scales,
+def _set(model, ids: FreeIds, params: AUVParams, thrust_offset, *, m_ref, scales,
          rotational_armature, medium: FluidMedium) -> None:
     model.body_mass[ids.body] = params.mass
     model.body_inertia[ids.body] = (params.inertia_x, params.inertia_y, params.inertia_z)
@@ -109,12 +110,12 @@ def _set(model, ids: Vehicle6Ids, params: AUVParams, thrust_offset, *, m_ref, sc
     model.opt.wind[:] = 0.0
 
 
-def configure6(mode: str, model, ids: Vehicle6Ids, params: AUVParams,
-               thrust_offset) -> np.ndarray:
-    """Write the 6-DOF vehicle into ``model`` for hydrodynamics ``mode`` (one of
-    :data:`HYDRODYNAMICS6`), its thrust line through ``thrust_offset`` [m] (body
+def configure_free(mode: str, model, ids: FreeIds, params: AUVParams,
+                   thrust_offset) -> np.ndarray:
+    """Write the free vehicle into ``model`` for hydrodynamics ``mode`` (one of
+    :data:`FREE_HYDRODYNAMICS`), its thrust line through ``thrust_offset`` [m] (body
     frame, from the centre of gravity); return the applied terms' coefficients
-    (:data:`~auv_mujoco.laws.hydro6.COEF6_NAMES`)."""
+    (:data:`~auv_mujoco.laws.hydro.FREE_COEF_NAMES`)."""
     if mode == "table1":
         m_ref, scales = table1_scales(params)
         _set(model, ids, params, thrust_offset, m_ref=m_ref, scales=scales,
@@ -126,7 +127,7 @@ def configure6(mode: str, model, ids: Vehicle6Ids, params: AUVParams,
              rotational_armature=(0.0, 0.0, 0.0), medium=FLUID)
     extra = {"m_ref": m_ref, "s_u": scales[0], "s_v": scales[1], "s_w": scales[2],
              "table1": float(mode == "table1")}
-    coef = np.concatenate([vehicle6(params, thrust_offset),
-                           [float(extra.get(name, 0.0)) for name in EXTRA_NAMES]])
-    assert coef.shape == (len(COEF6_NAMES),)
+    coef = np.concatenate([free_vehicle(params, thrust_offset),
+                           [float(extra.get(name, 0.0)) for name in FREE_EXTRA_NAMES]])
+    assert coef.shape == (len(FREE_COEF_NAMES),)
     return coef

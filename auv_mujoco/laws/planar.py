@@ -1,4 +1,5 @@
-"""The plant: Eqs. 1-2 and their RK4 step, and the split of Eqs. 5-7 (docs/readings.md).
+"""The planar vehicle's plant law: Eqs. 1-2 and their RK4 step, and the split of
+Eqs. 5-7 (docs/readings.md).
 
 Scalars in, scalars out (no small arrays): ``p`` is a :class:`~.records.Vehicle`,
 ``x = (x, y, psi, u, v, r)`` a float array of 6.

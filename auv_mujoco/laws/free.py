@@ -1,4 +1,4 @@
-"""The 6-DOF vehicle: Fossen's equations with a current, and their RK4 step (docs/six_dof.md).
+"""The free vehicle's plant law (six degrees of freedom): Fossen's equations with a current, and their RK4 step (docs/six_dof.md).
 
 Frames (MuJoCo's, z up): earth ``(x, y, z)``; body x forward, y to port, z up; the
 body origin is the centre of gravity. Attitude is a unit quaternion ``(w, x, y, z)``
@@ -18,9 +18,9 @@ buoyancy and ``D_i(x) = lin_i + quad_i |x_i|`` per axis. For a still current thi
 ``M nu_dot + C_RB(nu) nu + C_A(nu) nu + D(nu) nu + g(eta) = tau``; the current term
 ``A_1 (w x v_c)`` is the added mass's response to the water's velocity turning in the
 body frame (an earth-fixed current held over each step). In the plane (w = p = q = 0,
-no tilt) the equations are the 3-DOF model's Eq. 2.
+no tilt) the equations are the planar law's Eq. 2 (:mod:`.planar`).
 
-``p`` is a float vector laid out as :data:`P6_NAMES` (:func:`~.records.vehicle6`); the
+``p`` is a float vector laid out as :data:`PARAM_NAMES` (:func:`~.records.free_vehicle`); the
 MuJoCo vehicle's coefficient vector starts with the same layout, so its passive
 callback calls :func:`forces` itself.
 
@@ -39,18 +39,18 @@ import math
 
 from auv_mujoco.laws.jit import law
 
-__all__ = ["P6_NAMES", "euler", "forces", "observe", "quat_integrate", "quaternion",
+__all__ = ["PARAM_NAMES", "euler", "forces", "observe", "quat_integrate", "quaternion",
            "rk4_step", "rotation", "state_ok", "thrust_wrench", "to_body", "to_earth",
            "unwrap"]
 
-P6_NAMES = ("mass", "m_u", "m_v", "m_w", "m_p", "m_q", "m_r",
+PARAM_NAMES = ("mass", "m_u", "m_v", "m_w", "m_p", "m_q", "m_r",
             "a_u", "a_v", "a_w", "I_x", "I_y", "I_z", "a_p", "a_q", "a_r",
             "lin_u", "lin_v", "lin_w", "lin_p", "lin_q", "lin_r",
             "quad_u", "quad_v", "quad_w", "quad_p", "quad_q", "quad_r",
             "weight", "buoyancy", "z_b", "thrust_x", "thrust_y", "thrust_z")
 (MASS, M_U, M_V, M_W, M_P, M_Q, M_R, A_U, A_V, A_W, I_X, I_Y, I_Z, A_P, A_Q, A_R,
  LIN, _, _, _, _, _, QUAD, _, _, _, _, _, WEIGHT, BUOYANCY, Z_B, THRUST, THRUST_Y,
- THRUST_Z) = range(len(P6_NAMES))
+ THRUST_Z) = range(len(PARAM_NAMES))
 
 
 @law
