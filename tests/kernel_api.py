@@ -5,7 +5,8 @@ and calls the one law; nothing here computes a law itself."""
 
 import numpy as np
 
-from auv_mujoco.laws import control, gl, options, vehicle
+from auv_mujoco.laws import control, gl, options
+from auv_mujoco.laws import planar as vehicle
 from auv_mujoco.laws.records import GLArrays, LawParams, PathParams, Vehicle
 from auv_mujoco.laws.reference import reference_xy as _reference_xy
 

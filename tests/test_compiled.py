@@ -10,7 +10,7 @@ from auv_mujoco.compiled import unsupported_reason  # noqa: E402
 from auv_mujoco.controllers import ControllerGains, HybridController  # noqa: E402
 from auv_mujoco.engines import make_engine  # noqa: E402
 from auv_mujoco.fractional import GLStream  # noqa: E402
-from auv_mujoco.laws import vehicle as plant_laws  # noqa: E402
+from auv_mujoco.laws import planar as plant_laws  # noqa: E402
 from auv_mujoco.laws.records import vehicle  # noqa: E402
 from auv_mujoco.laws.reference import reference_xy  # noqa: E402
 from auv_mujoco.params import AUVParams  # noqa: E402
@@ -134,16 +134,16 @@ def test_compiled_equals_pure_over_the_paper_default_run(controller):
 def test_a_runs_timing_leaves_the_kernel_warm_up_out(monkeypatch):
     """The kernel is called once over no step (compiling it or loading it from numba's
     cache) before the clock starts; wall_s times the steps, compile_s the warm-up."""
-    from auv_mujoco.compiled import loop
+    from auv_mujoco.compiled import analytic_loop as loop
 
     calls, events = [], []
-    kernel = loop.run_steps
+    kernel = loop.run_planar_steps
 
     def counting(n0, n1, *args):
         calls.append((n0, n1))
         return kernel(n0, n1, *args)
 
-    monkeypatch.setattr(loop, "run_steps", counting)
+    monkeypatch.setattr(loop, "run_planar_steps", counting)
     meta = simulate("hybrid", duration=0.5).metadata
     assert calls[0] == (0, 0) and all(b > a for a, b in calls[1:])
     assert meta["compile_s"] >= 0.0 and meta["wall_s"] > 0.0

@@ -122,8 +122,8 @@ def test_kernel_cache_key_covers_the_laws_and_the_c_api():
     calls capi's intrinsics, so their hash is part of its cache index key."""
     from auv_mujoco.laws.jit import source_key
 
-    cache = mujoco_loop.run_mujoco_steps._cache
-    assert cache._index_key((), mujoco_loop.run_mujoco_steps.targetctx.codegen())[-1] \
+    cache = mujoco_loop.run_planar_steps._cache
+    assert cache._index_key((), mujoco_loop.run_planar_steps.targetctx.codegen())[-1] \
         == source_key((capi.__file__,))
 
 

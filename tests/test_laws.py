@@ -15,7 +15,7 @@ pytest.importorskip("numba", reason="the compiled laws need numba")
 
 import auv_mujoco  # noqa: E402
 from auv_mujoco import simulate  # noqa: E402
-from auv_mujoco.compiled import loop  # noqa: E402
+from auv_mujoco.compiled import analytic_loop as loop  # noqa: E402
 from auv_mujoco.laws import jit  # noqa: E402
 
 PACKAGE = Path(auv_mujoco.__file__).parent
@@ -27,7 +27,7 @@ def test_the_key_covers_every_law_file():
     for path in sorted((PACKAGE / "laws").glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     assert jit.source_key() == digest.hexdigest()
-    kernel = loop.run_steps
+    kernel = loop.run_planar_steps
     assert kernel._cache._index_key((), kernel.targetctx.codegen())[-1] == jit.source_key()
 
 

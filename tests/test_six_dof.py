@@ -11,24 +11,24 @@ import pytest
 from auv_mujoco import AUVParams, ConfigError, simulate
 from auv_mujoco.current import Current, current_sequence
 from auv_mujoco.engines import make_engine
-from auv_mujoco.laws import vehicle6 as law6
+from auv_mujoco.laws import free as free_law
 from auv_mujoco.laws.control import attitude_tau
-from auv_mujoco.laws.records import vehicle6
+from auv_mujoco.laws.records import free_vehicle
 from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.studies.agreement6 import CURRENT, THRUST_OFFSET, OpenLoop6
 from auv_mujoco.studies.comparison import OpenLoopProfile
 
 P = AUVParams()
-LEVEL = law6.rotation(1.0, 0.0, 0.0, 0.0)
+LEVEL = free_law.rotation(1.0, 0.0, 0.0, 0.0)
 
 
 def _rot_x(phi):
-    return law6.rotation(*law6.quaternion(phi, 0.0, 0.0))
+    return free_law.rotation(*free_law.quaternion(phi, 0.0, 0.0))
 
 
 # --- the laws by hand -------------------------------------------------------------------
 def test_surge_alone_is_table1_damping():
-    f = law6.forces(vehicle6(P), LEVEL, 0.5, 0, 0, 0, 0, 0, 0.0, 0.0)
+    f = free_law.forces(free_vehicle(P), LEVEL, 0.5, 0, 0, 0, 0, 0, 0.0, 0.0)
     assert f == pytest.approx((-(70 + 100 * 0.5) * 0.5, 0, 0, 0, 0, 0), abs=1e-15)
 
 
@@ -39,14 +39,14 @@ def test_each_axis_damps_linearly_plus_quadratically(axis):
     quad = (100, 200, 200, 2, 100, 100)
     nu = [0.0] * 6
     nu[axis] = -0.5
-    f = law6.forces(vehicle6(P), LEVEL, *nu, 0.0, 0.0)
+    f = free_law.forces(free_vehicle(P), LEVEL, *nu, 0.0, 0.0)
     assert f[axis] == pytest.approx((lin[axis] + quad[axis] * 0.5) * 0.5, rel=1e-14)
 
 
 def test_planar_terms_are_eq_2():
     """In the plane the 6-DOF right-hand side is the 3-DOF model's Eq. 2."""
     u, v, r = 0.7, -0.2, 0.1
-    fx, fy, fz, mx, my, mz = law6.forces(vehicle6(P), LEVEL, u, v, 0, 0, 0, r, 0.0, 0.0)
+    fx, fy, fz, mx, my, mz = free_law.forces(free_vehicle(P), LEVEL, u, v, 0, 0, 0, r, 0.0, 0.0)
     assert fx == pytest.approx(265 * v * r - (70 + 100 * abs(u)) * u, rel=1e-14)
     assert fy == pytest.approx(-215 * u * r - (100 + 200 * abs(v)) * v, rel=1e-14)
     assert mz == pytest.approx((215 - 265) * u * v - (50 + 100 * abs(r)) * r, rel=1e-14)
@@ -56,39 +56,39 @@ def test_planar_terms_are_eq_2():
 def test_restoring_moment_is_b_bg_sin_phi_and_theta():
     b_bg = 185 * 9.81 * 0.05
     for phi in (0.1, -0.3):
-        f = law6.forces(vehicle6(P), _rot_x(phi), 0, 0, 0, 0, 0, 0, 0.0, 0.0)
+        f = free_law.forces(free_vehicle(P), _rot_x(phi), 0, 0, 0, 0, 0, 0, 0.0, 0.0)
         assert f[3] == pytest.approx(-b_bg * math.sin(phi), rel=1e-12)
         assert f[:3] == pytest.approx((0, 0, 0), abs=1e-12)  # W = B: no net force
-    R = law6.rotation(*law6.quaternion(0.0, 0.2, 0.0))
-    assert law6.forces(vehicle6(P), R, 0, 0, 0, 0, 0, 0, 0, 0)[4] == pytest.approx(
+    R = free_law.rotation(*free_law.quaternion(0.0, 0.2, 0.0))
+    assert free_law.forces(free_vehicle(P), R, 0, 0, 0, 0, 0, 0, 0, 0)[4] == pytest.approx(
         -b_bg * math.sin(0.2), rel=1e-12)
 
 
 def test_net_buoyancy_lifts_along_earth_z():
     heavy = dataclasses.replace(P, buoyancy_ratio=0.9)
-    f = law6.forces(vehicle6(heavy), LEVEL, 0, 0, 0, 0, 0, 0, 0, 0)
+    f = free_law.forces(free_vehicle(heavy), LEVEL, 0, 0, 0, 0, 0, 0, 0, 0)
     assert f[2] == pytest.approx(-0.1 * 185 * 9.81, rel=1e-12)
-    R = law6.rotation(*law6.quaternion(0.3, -0.4, 0.5))  # tilted: k = R^T e_z
+    R = free_law.rotation(*free_law.quaternion(0.3, -0.4, 0.5))  # tilted: k = R^T e_z
     k = np.array(R).reshape(3, 3).T @ [0.0, 0.0, 1.0]
-    f = law6.forces(vehicle6(heavy), R, 0, 0, 0, 0, 0, 0, 0, 0)
+    f = free_law.forces(free_vehicle(heavy), R, 0, 0, 0, 0, 0, 0, 0, 0)
     np.testing.assert_allclose(f[:3], -0.1 * 185 * 9.81 * k, rtol=1e-12)
 
 
 def test_current_enters_as_relative_velocity():
     """A vehicle drifting with the water feels no drag; one at rest in a current feels
     the damping of the relative velocity."""
-    p = vehicle6(P)
-    assert law6.forces(p, LEVEL, 0.3, 0.2, 0, 0, 0, 0, 0.3, 0.2) == pytest.approx((0,) * 6)
-    f = law6.forces(p, LEVEL, 0, 0, 0, 0, 0, 0, 0.4, 0.0)
+    p = free_vehicle(P)
+    assert free_law.forces(p, LEVEL, 0.3, 0.2, 0, 0, 0, 0, 0.3, 0.2) == pytest.approx((0,) * 6)
+    f = free_law.forces(p, LEVEL, 0, 0, 0, 0, 0, 0, 0.4, 0.0)
     assert f[0] == pytest.approx((70 + 100 * 0.4) * 0.4, rel=1e-14)
 
 
 def test_thrust_line_below_the_cg_pitches():
-    p = vehicle6(P, (0.0, 0.0, -0.1))
-    assert law6.thrust_wrench(p, 100.0, 0, 0, 0, 0, 0) == pytest.approx(
+    p = free_vehicle(P, (0.0, 0.0, -0.1))
+    assert free_law.thrust_wrench(p, 100.0, 0, 0, 0, 0, 0) == pytest.approx(
         (100, 0, 0, 0, -10.0, 0))
-    p = vehicle6(P, (0.2, 0.1, 0.0))
-    assert law6.thrust_wrench(p, 0, 50.0, 0, 1.0, 2.0, 3.0) == pytest.approx(
+    p = free_vehicle(P, (0.2, 0.1, 0.0))
+    assert free_law.thrust_wrench(p, 0, 50.0, 0, 1.0, 2.0, 3.0) == pytest.approx(
         (0, 50, 0, 1.0, 2.0, 3.0 + 0.2 * 50))
 
 
@@ -106,26 +106,26 @@ def test_attitude_regulator_by_hand():
 
 
 def test_quaternion_step_normalises_its_input():
-    unit = np.array([0.0, 0.0, 0.0, *law6.quaternion(0.1, 0.2, 0.3)])
+    unit = np.array([0.0, 0.0, 0.0, *free_law.quaternion(0.1, 0.2, 0.3)])
     scaled = unit.copy()
     scaled[3:] *= 1.5
-    law6.quat_integrate(unit, 3, 0.3, -0.2, 0.1, 0.01)
-    law6.quat_integrate(scaled, 3, 0.3, -0.2, 0.1, 0.01)
+    free_law.quat_integrate(unit, 3, 0.3, -0.2, 0.1, 0.01)
+    free_law.quat_integrate(scaled, 3, 0.3, -0.2, 0.1, 0.01)
     np.testing.assert_allclose(scaled, unit, rtol=0, atol=1e-15)
 
 
 def test_euler_quaternion_round_trip_and_unwrap():
     for angles in ((0.1, -0.2, 0.3), (-1.0, 1.2, -3.0), (0.0, 0.0, math.pi - 1e-9)):
-        q = law6.quaternion(*angles)
+        q = free_law.quaternion(*angles)
         assert math.fsum(c * c for c in q) == pytest.approx(1.0, abs=1e-15)
-        assert law6.euler(*q) == pytest.approx(angles, abs=1e-12)
-    assert law6.unwrap(-math.pi + 0.1, math.pi - 0.1) == pytest.approx(math.pi + 0.1)
+        assert free_law.euler(*q) == pytest.approx(angles, abs=1e-12)
+    assert free_law.unwrap(-math.pi + 0.1, math.pi - 0.1) == pytest.approx(math.pi + 0.1)
 
 
 def test_roll_oscillates_at_the_metacentric_frequency():
     """Small free roll: period 2 pi sqrt((I_x - K_pdot) / (B BG)), damped by K_p."""
     still = dataclasses.replace(P, K_p=0.0, K_pp=0.0)
-    e = make_engine("analytic", still, 1e-3, dof=6)
+    e = make_engine("analytic", still, 1e-3, vehicle="free")
     e.reset((0, 0, 0, 0.01, 0, 0), (0,) * 6)
     phi = []
     for _ in range(3000):
@@ -141,7 +141,7 @@ def test_roll_oscillates_at_the_metacentric_frequency():
 def test_energy_decays_without_forces():
     """Kinetic energy (rigid body plus added mass) plus the metacentric potential
     never grows with tau = E = 0 in still water."""
-    e = make_engine("analytic", P, 1e-3, dof=6)
+    e = make_engine("analytic", P, 1e-3, vehicle="free")
     e.reset((0, 0, 0, 0.2, -0.1, 0), (0.8, 0.3, -0.2, 0.4, 0.2, -0.3))
     m = np.array([215, 265, 265, 5.5, 80, 80])
     b_bg = 185 * 9.81 * 0.05
@@ -222,7 +222,7 @@ def test_6dof_mujoco_runs_in_threads_as_serially():
 
 
 def test_fluid_mode_is_neutral_at_rest_and_drags_in_motion():
-    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    e = make_engine("mujoco", P, 1e-3, vehicle="free", hydrodynamics="fluid")
     with e.session():
         e.reset((0,) * 6, (0,) * 6)
         for _ in range(500):
@@ -330,14 +330,14 @@ def test_mujoco_turns_a_free_joint_as_the_analytic_step():
     gyroscopic one (a MuJoCo whose RK4 moves free joints otherwise fails here first)."""
     still = dataclasses.replace(P, metacentric_height=0.0)
     nu0 = (0.0, 0.0, 0.0, 0.3, -0.5, 0.7)
-    a = make_engine("analytic", still, 1e-3, dof=6)
-    m = make_engine("mujoco", still, 1e-3, dof=6)
+    a = make_engine("analytic", still, 1e-3, vehicle="free")
+    m = make_engine("mujoco", still, 1e-3, vehicle="free")
     a.reset((0,) * 6, nu0)
     with m.session():
         m.reset((0,) * 6, nu0)
         m.step(np.zeros(6), np.zeros(3))
     a.step(np.zeros(6), np.zeros(3))
-    assert np.abs(a._x[3:7] - m.data.qpos[3:7]).max() <= 1e-16
+    assert np.abs(a.plant.x[3:7] - m.data.qpos[3:7]).max() <= 1e-16
 
 
 @pytest.mark.parametrize("engine, options", [("analytic", {}), ("mujoco", {}),
@@ -355,11 +355,11 @@ def test_compiled_planar_loop_in_a_current_is_the_pure_loop(engine, options):
 def test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco():
     """In fluid mode MuJoCo's fluid model carries the added mass: no armature, unit
     gears; a surge command is that force along body x."""
-    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    e = make_engine("mujoco", P, 1e-3, vehicle="free", hydrodynamics="fluid")
     d = e.ids.dof
     assert np.all(e.model.dof_armature[d: d + 6] == 0.0)
     assert np.all(e.model.dof_damping[d: d + 6] == 0.0)
-    t = make_engine("mujoco", P, 1e-3, dof=6)
+    t = make_engine("mujoco", P, 1e-3, vehicle="free")
     assert t.model.dof_armature[d: d + 6] == pytest.approx([30, 30, 30, 0.5, 30, 30])
     with e.session():
         e.reset((0, 0, 0, 0.0, 0.0, 0.6), (0,) * 6)
@@ -368,18 +368,18 @@ def test_fluid_mode_leaves_the_inertia_and_the_motors_to_mujoco():
         c, s = math.cos(0.6), math.sin(0.6)
         np.testing.assert_allclose(e.data.qfrc_actuator[d: d + 3],
                                    [10 * c - 20 * s, 10 * s + 20 * c, 30.0], atol=1e-12)
-    # configure6 owns the free joint's damping, whatever the file says
-    from auv_mujoco.mujoco.vehicle6 import configure6
+    # configure_free owns the free joint's damping, whatever the file says
+    from auv_mujoco.mujoco.free import configure_free
 
     t.model.dof_damping[d: d + 6] = 5.0
-    configure6("table1", t.model, t.ids, P, (0.0, 0.0, 0.0))
+    configure_free("table1", t.model, t.ids, P, (0.0, 0.0, 0.0))
     assert np.all(t.model.dof_damping[d: d + 6] == 0.0)
 
 
 def test_the_observed_velocity_is_the_state_s():
     """nu = (R^T v_earth, w) of the analytic state and of MuJoCo's qvel, every entry."""
-    a = make_engine("analytic", P, 1e-3, dof=6)
-    m = make_engine("mujoco", P, 1e-3, dof=6)
+    a = make_engine("analytic", P, 1e-3, vehicle="free")
+    m = make_engine("mujoco", P, 1e-3, vehicle="free")
     tau = np.array([30.0, 20.0, 10.0, 2.0, 3.0, 4.0])
     a.reset((0,) * 6, (0,) * 6)
     with m.session():
@@ -391,11 +391,11 @@ def test_the_observed_velocity_is_the_state_s():
         qvel = m.data.qvel[:6].copy()
     eta_a, nu_a = a.state()
     eta_m = m.state()[0]
-    for eta, q in ((eta_a, a._x[:7]), (eta_m, m.data.qpos[:7])):
+    for eta, q in ((eta_a, a.plant.x[:7]), (eta_m, m.data.qpos[:7])):
         np.testing.assert_array_equal(eta[:3], q[:3])
-        np.testing.assert_allclose(eta[3:], law6.euler(*q[3:7]), rtol=0, atol=1e-15)
-    R = np.array(law6.rotation(*a._x[3:7])).reshape(3, 3)
-    np.testing.assert_allclose(nu_a, [*(R.T @ a._x[7:10]), *a._x[10:13]], rtol=1e-14)
+        np.testing.assert_allclose(eta[3:], free_law.euler(*q[3:7]), rtol=0, atol=1e-15)
+    R = np.array(free_law.rotation(*a.plant.x[3:7])).reshape(3, 3)
+    np.testing.assert_allclose(nu_a, [*(R.T @ a.plant.x[7:10]), *a.plant.x[10:13]], rtol=1e-14)
     np.testing.assert_array_equal(nu_m[3:], qvel[3:])
     assert np.all(np.abs(nu_a) > 1e-4)  # every component moved
 
@@ -404,7 +404,7 @@ def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():
     """At rest MuJoCo's fluid model gives no force, so qfrc_passive is the applied terms:
     B up (earth frame), the moment B r_b x k (body frame) and E (X, Y in the body frame
     rotated to the earth, N about body z)."""
-    e = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics="fluid")
+    e = make_engine("mujoco", P, 1e-3, vehicle="free", hydrodynamics="fluid")
     phi, theta, psi = 0.1, -0.2, 0.7
     E = (1.0, 2.0, 3.0)
     with e.session():
@@ -412,7 +412,7 @@ def test_fluid_mode_applies_buoyancy_at_the_centre_of_buoyancy_and_e():
         e.apply(np.zeros(6), E, (0.0, 0.0))
         e.forward()
         frc = e.data.qfrc_passive[:6].copy()
-    R = np.array(law6.rotation(*law6.quaternion(phi, theta, psi))).reshape(3, 3)
+    R = np.array(free_law.rotation(*free_law.quaternion(phi, theta, psi))).reshape(3, 3)
     k = R.T @ [0.0, 0.0, 1.0]
     b, bg = 185 * 9.81, 0.05
     np.testing.assert_allclose(frc[:3], R @ [1.0, 2.0, 0.0] + [0.0, 0.0, b], rtol=1e-12)
@@ -433,11 +433,12 @@ def test_the_heading_stays_continuous_past_pi():
 
 
 def test_a_new_6dof_engine_holds_no_disturbance_and_no_current():
-    from auv_mujoco.laws.hydro6 import CURRENT6, DISTURBANCE6
+    from auv_mujoco.laws.hydro import FREE_CURRENT, FREE_DISTURBANCE
 
     for mode in ("table1", "fluid"):
-        coef = make_engine("mujoco", P, 1e-3, dof=6, hydrodynamics=mode).forces.coefficients
-        assert np.all(coef[DISTURBANCE6] == 0.0) and np.all(coef[CURRENT6] == 0.0)
+        engine = make_engine("mujoco", P, 1e-3, vehicle="free", hydrodynamics=mode)
+        coef = engine.forces.coefficients
+        assert np.all(coef[FREE_DISTURBANCE] == 0.0) and np.all(coef[FREE_CURRENT] == 0.0)
 
 
 def test_gauss_markov_steps_by_hand():

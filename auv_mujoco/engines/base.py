@@ -106,7 +106,7 @@ def make_engine(name: str, params: AUVParams, dt: float, *, vehicle=PLANAR,
     one); ``current``: whether the run has an ocean current."""
     if "dof" in options:
         raise ConfigError("dof", options["dof"],
-                          "no dof keyword: the vehicle is vehicle= (a Vehicle or one of "
-                          + ", ".join(map(repr, VEHICLES)) + ")")
+                          "vehicle= instead (a Vehicle or one of "
+                          + ", ".join(map(repr, VEHICLES)) + "); make_engine takes no dof")
     return ENGINES.lookup(name)(params, dt, vehicle=vehicle, thrust_offset=thrust_offset,
                                 current=current, **options)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 
+from auv_mujoco.laws.free import state_ok as free_state_ok
 from auv_mujoco.laws.gl import gl_pending, gl_push
 from auv_mujoco.laws.jit import law
 from auv_mujoco.laws.options import (
@@ -32,9 +33,8 @@ from auv_mujoco.laws.options import (
     STATE,
     TAU,
 )
-from auv_mujoco.laws.reference import reference_xy
-from auv_mujoco.laws.free import state_ok as free_state_ok
 from auv_mujoco.laws.planar import earth_a0, state_ok, to_body
+from auv_mujoco.laws.reference import reference_xy
 
 __all__ = ["a_continuous", "a_discrete", "a_paper", "attitude_tau", "clip", "hybrid_force",
            "offset", "pd_tau", "recorded_tau", "recorded_tau_free", "sign", "sliding_force",

@@ -1,4 +1,5 @@
-"""The free vehicle's plant law (six degrees of freedom): Fossen's equations with a current, and their RK4 step (docs/six_dof.md).
+"""The free vehicle's plant law (six degrees of freedom): Fossen's equations with a
+current, and their RK4 step (docs/six_dof.md).
 
 Frames (MuJoCo's, z up): earth ``(x, y, z)``; body x forward, y to port, z up; the
 body origin is the centre of gravity. Attitude is a unit quaternion ``(w, x, y, z)``

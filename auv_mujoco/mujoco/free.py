@@ -10,10 +10,10 @@ translations (they are earth axes) and the rotational added inertia ``-K_pdot``,
 ``-M_qdot``, ``-N_rdot`` on the rotations (body axes). In ``table1`` mode the
 remaining anisotropic added mass is carried by scaling every body-frame force along
 axis i by ``s_i = m_ref / m_i`` (the motors' gears and the applied terms of
-:func:`auv_mujoco.laws.hydro.applied_force_free`). A motor force acts on the thrust line through site
-``thruster``; since MuJoCo's moment of the scaled force ``s_i F`` is ``s_i r x F``, the
-motor's torque gear adds ``(1 - s_i) r x e_i`` so the moment stays ``r x F``. In
-``fluid`` mode MuJoCo's fluid model on geom ``hull`` gives the hydrodynamics.
+:func:`auv_mujoco.laws.hydro.applied_force_free`). A motor force acts on the thrust
+line through site ``thruster``; since MuJoCo's moment of the scaled force ``s_i F``
+is ``s_i r x F``, the motor's torque gear adds ``(1 - s_i) r x e_i`` so the moment
+stays ``r x F``. In ``fluid`` mode MuJoCo's fluid model on geom ``hull`` gives the hydrodynamics.
 """
 
 from __future__ import annotations

@@ -21,7 +21,6 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco import capi
 from auv_mujoco.laws.hydro import (
     COEF_NAMES,
     DISTURBANCE,
@@ -31,6 +30,7 @@ from auv_mujoco.laws.hydro import (
     applied_force_current,
     applied_force_free,
 )
+from auv_mujoco.mujoco import capi
 
 __all__ = ["CALLBACKS", "PassiveForces", "resolve_kind"]
 

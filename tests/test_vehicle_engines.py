@@ -1,0 +1,98 @@
+"""A vehicle is a value every engine takes: ``make_engine(..., vehicle=...)`` with the
+registered vehicles or one built in a few lines, one registry ``ENGINES``."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from auv_mujoco import AUVParams, ConfigError
+from auv_mujoco import engines as engines_module
+from auv_mujoco.engines import ENGINES, make_engine
+from auv_mujoco.vehicles import FREE, PLANAR, VEHICLES
+
+P = AUVParams()
+DT = 1e-3
+
+
+def _tau_sequence(dof: int, n: int = 150) -> np.ndarray:
+    """A smooth, non-trivial control: every component moves."""
+    t = np.arange(n)[:, None] * DT
+    k = np.arange(1, dof + 1)[None, :]
+    scale = np.where(np.arange(dof) < 3, 40.0, 4.0)[None, :]  # forces [N], moments [N m]
+    return scale * np.sin(3.0 * t * k + k)
+
+
+def _run(engine, taus) -> np.ndarray:
+    """The engine's states (eta, nu) over the tau sequence, with E and current zero."""
+    dof = engine.vehicle.dof
+    out = []
+    with engine.session():
+        engine.reset(np.zeros(dof), np.r_[0.4, 0.1, np.zeros(dof - 2)])
+        for tau in taus:
+            engine.step(tau, np.zeros(3))
+            out.append(np.concatenate(engine.state()))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("base, atol", [(PLANAR, 1e-12), (FREE, 1e-10)],
+                         ids=["planar-family", "free-family"])
+def test_a_toy_vehicle_runs_on_both_engines_alike(base, atol):
+    """A vehicle built in one line (a new name, the family's data) steps on both engines
+    with the same tau sequence; they agree to round-off, and with the registered
+    vehicle it copies bit for bit (the plant depends on the vehicle's data only)."""
+    toy = dataclasses.replace(base, name="toy", description="a toy of the same hull")
+    taus = _tau_sequence(toy.dof)
+    runs = {}
+    for name in ("analytic", "mujoco"):
+        engine = make_engine(name, P, DT, vehicle=toy)
+        assert engine.vehicle is toy
+        runs[name] = _run(engine, taus)
+        np.testing.assert_array_equal(runs[name], _run(make_engine(name, P, DT, vehicle=base),
+                                                       taus))
+    assert runs["analytic"].shape == (len(taus), 2 * toy.dof)
+    assert np.abs(runs["analytic"][-1] - runs["analytic"][0]).min() > 1e-6  # all moved
+    np.testing.assert_allclose(runs["mujoco"], runs["analytic"], rtol=0, atol=atol)
+
+
+def test_the_dof_keyword_is_refused_naming_vehicle():
+    for name in ENGINES:
+        with pytest.raises(ConfigError) as err:
+            make_engine(name, P, DT, dof=6)
+        assert str(err.value) == ("dof=6 is invalid: expected vehicle= instead (a Vehicle "
+                                  "or one of 'planar', 'free'); make_engine takes no dof")
+
+
+def test_one_registry_whose_engines_take_every_vehicle():
+    assert list(ENGINES) == ["analytic", "mujoco"]
+    for retired in ("ENGINES6", "register_engine6", "AnalyticEngine6", "MujocoEngine6"):
+        assert not hasattr(engines_module, retired)
+    for name in ENGINES:
+        for vehicle in VEHICLES.values():
+            for given in (vehicle, vehicle.name):
+                engine = make_engine(name, P, DT, vehicle=given)
+                assert type(engine) is ENGINES[name] and engine.vehicle == vehicle
+                engine.reset(np.zeros(vehicle.dof), np.zeros(vehicle.dof))
+                eta, nu = engine.state()
+                assert eta.shape == nu.shape == (vehicle.dof,)
+
+
+def test_the_mujoco_engine_loads_the_vehicles_scene():
+    for vehicle in VEHICLES.values():
+        assert make_engine("mujoco", P, DT, vehicle=vehicle).model_path.name == vehicle.scene
+
+
+def test_a_vehicle_the_engines_cannot_step_is_refused():
+    odd = dataclasses.replace(PLANAR, name="odd", family="tracked")
+    with pytest.raises(ConfigError) as err:
+        make_engine("analytic", P, DT, vehicle=odd)
+    assert str(err.value) == ("vehicle='odd' is invalid: expected a vehicle of dynamics "
+                              "family 'planar' or 'free' (its family is 'tracked')")
+    with pytest.raises(ConfigError) as err:
+        make_engine("mujoco", P, DT, vehicle="submarine")
+    assert str(err.value) == "vehicle='submarine' is invalid: expected one of 'planar', 'free'"
+    with pytest.raises(ConfigError) as err:
+        make_engine("analytic", P, DT, thrust_offset=(0.0, 0.0, -0.1))
+    assert str(err.value) == ("thrust_offset=(0.0, 0.0, -0.1) is invalid: expected (0, 0, 0) "
+                              "for the 'planar' vehicle (it models no thrust line off the "
+                              "centre of gravity)")
