@@ -45,7 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODULES = ["auv_mujoco/controllers/*.py", "auv_mujoco/dynamics.py",
                    "auv_mujoco/fractional/*.py", "auv_mujoco/mujoco/hydrodynamics.py",
                    "auv_mujoco/laws/*.py", "auv_mujoco/mujoco/capi.py",
-                   "auv_mujoco/current.py", "auv_mujoco/mujoco/vehicle6.py"]
+                   "auv_mujoco/current.py", "auv_mujoco/mujoco/free.py"]
 LAWS = ["tests/test_controllers.py"]
 MODEL = ["tests/test_dynamics.py", "tests/test_reference.py"]
 GL = ["tests/test_fractional.py", "tests/test_fast_gl.py"]
@@ -76,12 +76,11 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/fractional/": GL,
     "auv_mujoco/mujoco/hydrodynamics.py": MUJOCO,
     "auv_mujoco/mujoco/capi.py": MUJOCO + ["tests/test_concurrency.py"],
-    "auv_mujoco/laws/hydro.py": MUJOCO,
+    "auv_mujoco/laws/hydro.py": MUJOCO + SIX,  # both families' applied terms
     "auv_mujoco/laws/jit.py": ["tests/test_laws.py"],
-    "auv_mujoco/laws/vehicle6.py": SIX,
-    "auv_mujoco/laws/hydro6.py": SIX,
+    "auv_mujoco/laws/free.py": SIX,
     "auv_mujoco/current.py": SIX,
-    "auv_mujoco/mujoco/vehicle6.py": SIX,
+    "auv_mujoco/mujoco/free.py": SIX,
     "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
     "auv_mujoco/vehicles/": ["tests/test_option_table.py"],
     "auv_mujoco/runconfig.py": ["tests/test_option_table.py", "tests/test_runconfig.py"],

@@ -20,7 +20,7 @@ run mean anything):
   ``step`` registers the vehicle with MuJoCo's process-wide callback and warning handler
   and releases them (what stepping an engine by hand costs).
 * ``simulate(hybrid, compiled)``: the whole closed loop, control law included, in the
-  compiled MuJoCo loop (``auv_mujoco/compiled/mujoco_loop.py``: one numba kernel per GL
+  compiled MuJoCo loop (``auv_mujoco/compiled/mujoco_loop.py``: one numba kernel call per GL
   block calls libmujoco's ``mj_step`` itself), as ``simulate`` runs it by default. Its
   ratio to ``raw mj_step`` is the target (>= 0.7); it includes the
   compiled ``mjcb_passive`` the raw loop does without.
@@ -28,7 +28,8 @@ run mean anything):
   FSMC + GL history per step), for context; the law dominates its cost.
 * ``raw mj_step, 6-DOF`` and ``simulate(hybrid, compiled), 6-DOF``: the same target for
   the vehicle free in six degrees of freedom (``models/scene6.xml``, ``dof=6``; the
-  compiled loop of ``auv_mujoco/compiled/loop6.py``, attitude regulator included).
+  free-family kernel of ``auv_mujoco/compiled/mujoco_loop.py``, attitude regulator
+  included).
 
     python benchmarks/bench_mujoco.py [--steps 20000] [--repeat 3]
 """
@@ -50,9 +51,9 @@ from auv_mujoco.noise import disturbance_sequence
 DT = 1e-3
 
 
-def raw_loop(steps: int, dof: int = 3) -> float:
+def raw_loop(steps: int, vehicle: str = "planar") -> float:
     """Seconds per step of raw mj_step calls on the engine's model (no callback)."""
-    engine = make_engine("mujoco", AUVParams(), DT, dof=dof)
+    engine = make_engine("mujoco", AUVParams(), DT, vehicle=vehicle)
     model, data = engine.model, engine.data
     data.ctrl[:3] = (10.0, 5.0, 1.0)
     start = time.perf_counter()
@@ -111,7 +112,7 @@ def main() -> None:
             "engine steps alone (no session)": lambda n: engine_loop(n, "compiled", False),
             "simulate(hybrid, compiled)": lambda n: closed_loop(n, True),
             "simulate(hybrid, pure)": lambda n: closed_loop(n, False),
-            "raw mj_step, 6-DOF": lambda n: raw_loop(n, 6),
+            "raw mj_step, 6-DOF": lambda n: raw_loop(n, "free"),
             "simulate(hybrid, compiled), 6-DOF": lambda n: closed_loop(n, True, 6)}
     engine_loop(100, "compiled")  # compile the callback outside the timings
     closed_loop(100, True)  # load (or compile) the cached loop kernels outside the timings
