@@ -44,8 +44,8 @@ print(repr(sliding_force(x, p, law, 1.0, 2.0, 0.1, 0.2, 0.5, -0.5, 0.3, 0.4)),
 
 
 def test_an_edit_of_an_inlined_law_recompiles_its_cached_callers(tmp_path):
-    """sliding_force (control.py) inlines earth_a0 (vehicle.py) and is cached on disk;
-    an edit of vehicle.py alone must recompile it, not reuse the stale binary."""
+    """sliding_force (control.py) inlines earth_a0 (planar.py) and is cached on disk;
+    an edit of planar.py alone must recompile it, not reuse the stale binary."""
     shutil.copytree(PACKAGE, tmp_path / "auv_mujoco",
                     ignore=shutil.ignore_patterns("__pycache__"))
     env = {**os.environ, "PYTHONPATH": str(tmp_path), "NUMBA_CACHE_DIR": str(tmp_path / "c")}
@@ -58,7 +58,7 @@ def test_an_edit_of_an_inlined_law_recompiles_its_cached_callers(tmp_path):
 
     first = probe()
     assert probe() == (first[0], 1)  # the second process loads the cached binary
-    plant = tmp_path / "auv_mujoco" / "laws" / "vehicle.py"
+    plant = tmp_path / "auv_mujoco" / "laws" / "planar.py"
     law = "d_u = p.lin_u + p.quad_u * abs(u)"
     plant.write_text(plant.read_text().replace(law, "d_u = 2.0 * p.lin_u + p.quad_u * abs(u)"))
     edited = probe()
