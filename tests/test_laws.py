@@ -15,7 +15,7 @@ pytest.importorskip("numba", reason="the compiled laws need numba")
 
 import auv_mujoco  # noqa: E402
 from auv_mujoco import simulate  # noqa: E402
-from auv_mujoco.compiled import loop  # noqa: E402
+from auv_mujoco.compiled import analytic_loop as loop  # noqa: E402
 from auv_mujoco.laws import jit  # noqa: E402
 
 PACKAGE = Path(auv_mujoco.__file__).parent
@@ -27,7 +27,7 @@ def test_the_key_covers_every_law_file():
     for path in sorted((PACKAGE / "laws").glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     assert jit.source_key() == digest.hexdigest()
-    kernel = loop.run_steps
+    kernel = loop.run_planar_steps
     assert kernel._cache._index_key((), kernel.targetctx.codegen())[-1] == jit.source_key()
 
 
@@ -44,8 +44,8 @@ print(repr(sliding_force(x, p, law, 1.0, 2.0, 0.1, 0.2, 0.5, -0.5, 0.3, 0.4)),
 
 
 def test_an_edit_of_an_inlined_law_recompiles_its_cached_callers(tmp_path):
-    """sliding_force (control.py) inlines earth_a0 (vehicle.py) and is cached on disk;
-    an edit of vehicle.py alone must recompile it, not reuse the stale binary."""
+    """sliding_force (control.py) inlines earth_a0 (planar.py) and is cached on disk;
+    an edit of planar.py alone must recompile it, not reuse the stale binary."""
     shutil.copytree(PACKAGE, tmp_path / "auv_mujoco",
                     ignore=shutil.ignore_patterns("__pycache__"))
     env = {**os.environ, "PYTHONPATH": str(tmp_path), "NUMBA_CACHE_DIR": str(tmp_path / "c")}
@@ -58,7 +58,7 @@ def test_an_edit_of_an_inlined_law_recompiles_its_cached_callers(tmp_path):
 
     first = probe()
     assert probe() == (first[0], 1)  # the second process loads the cached binary
-    plant = tmp_path / "auv_mujoco" / "laws" / "vehicle.py"
+    plant = tmp_path / "auv_mujoco" / "laws" / "planar.py"
     law = "d_u = p.lin_u + p.quad_u * abs(u)"
     plant.write_text(plant.read_text().replace(law, "d_u = 2.0 * p.lin_u + p.quad_u * abs(u)"))
     edited = probe()

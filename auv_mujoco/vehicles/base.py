@@ -39,7 +39,12 @@ class Vehicle:
     :class:`~auv_mujoco.controllers.ControllerGains` fields that exist for this vehicle
     only (the option table refuses them on another); ``description``: one line;
     ``defaults``: its nominal parameters, what a run of it uses when no ``params`` are
-    given (both built-in vehicles: Table 1 with the out-of-plane rules, ``AUVParams()``).
+    given (both built-in vehicles: Table 1 with the out-of-plane rules, ``AUVParams()``);
+    ``family``: its dynamics family, the one key the physics layers select by: the plant
+    law (``"planar"``: Eq. 2, :mod:`auv_mujoco.laws.planar`; ``"free"``: Fossen's 6-DOF
+    body with quaternion attitude, :mod:`auv_mujoco.laws.free`), the kind of MJCF joints
+    it moves on (planar: slides ``x``, ``y`` and hinge ``yaw``; free: one free joint)
+    and the compiled kernels that step it.
     """
 
     name: str
@@ -54,6 +59,7 @@ class Vehicle:
     gains: tuple[str, ...] = ()
     description: str = ""
     defaults: AUVParams = AUVParams()
+    family: str = "planar"
 
     def __post_init__(self):
         if len(self.slots) != self.dof or len(self.actuators) != self.dof:
