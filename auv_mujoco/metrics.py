@@ -24,6 +24,7 @@ __all__ = ["HF_CUTOFF_HZ", "STEADY_FROM_S", "compute_metrics", "deviation", "fft
            "rms_difference", "rms_error_norm", "steady_metrics", "total_variation_rate",
            "tracking_errors"]
 
+OUT_OF_PLANE = (2, 3, 4)  # z, phi, theta: the slots of Fossen's eta off the plane
 HF_CUTOFF_HZ = 5.0
 STEADY_FROM_S = 5.0  # [s] start of the steady-state window (at most half the run)
 FFT_RADICES = (2, 3, 5, 7, 11)  # pocketfft's own radix passes
@@ -137,15 +138,21 @@ def compute_metrics(t: np.ndarray, eta: np.ndarray, eta_d: np.ndarray, tau: np.n
     return out
 
 
-def out_of_plane_excursions(t: np.ndarray, eta: np.ndarray, *,
+def out_of_plane_excursions(t: np.ndarray, eta: np.ndarray, *, vehicle=None,
                             t_from: float = 0.0) -> dict[str, float]:
-    """A 6-DOF run's largest departure from the plane over the window ``t >= t_from``
-    (the whole run if no sample is that late, as :func:`compute_metrics`):
-    ``max_abs_z`` [m], ``max_abs_phi``, ``max_abs_theta`` [rad] of ``eta = (x, y, z,
-    phi, theta, psi)``, shape (N, 6)."""
+    """A run's largest departure from the plane over the window ``t >= t_from`` (the
+    whole run if no sample is that late, as :func:`compute_metrics`): ``max_abs_NAME``
+    of each out-of-plane coordinate ``vehicle`` moves (z [m], phi, theta [rad]: the
+    free vehicle's ``eta = (x, y, z, phi, theta, psi)``, shape (N, 6)); empty for a
+    vehicle that moves none (the planar one). ``vehicle`` None: the vehicle as wide
+    as ``eta``."""
+    from auv_mujoco.vehicles import vehicle_of_dof
+
+    vehicle = vehicle_of_dof(np.shape(eta)[1]) if vehicle is None else vehicle
     window = eta[_window_start(t, t_from):]
     return {f"max_abs_{name}": float(np.abs(window[:, i]).max())
-            for i, name in ((2, "z"), (3, "phi"), (4, "theta"))}
+            for i, (slot, name) in enumerate(zip(vehicle.slots, vehicle.eta_names,
+                                                 strict=True)) if slot in OUT_OF_PLANE}
 
 
 def _planar(result, name: str) -> np.ndarray:

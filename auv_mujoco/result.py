@@ -3,13 +3,14 @@
 A run is planar (3-DOF: ``eta = (x, y, psi)``, ``nu = (u, v, r)``, ``tau = (X, Y, N)``)
 or 6-DOF (``eta = (x, y, z, phi, theta, psi)``, ``nu = (u, v, w, p, q, r)``,
 ``tau = (X, Y, Z, K, M, N)``); the reference ``eta_d = (x_d, y_d, psi_d)`` is planar in
-both. :attr:`Result.dof` is the width of ``eta``; ``planar_eta()``, ``planar_nu()`` and
-``planar_tau()`` are the (x, y, psi), (u, v, r) and (X, Y, N) columns (the arrays
-themselves for a 3-DOF run), on which the error and every planar metric are computed.
+both. :attr:`Result.dof` is the width of ``eta``, :attr:`Result.vehicle` the vehicle of
+that width (:mod:`auv_mujoco.vehicles`); ``planar_eta()``, ``planar_nu()`` and
+``planar_tau()`` are the (x, y, psi), (u, v, r) and (X, Y, N) columns, the vehicle's
+``planar_slots`` (the arrays themselves for the planar vehicle), on which the error and every planar metric are computed.
 
 A saved run is a directory (:meth:`Result.save`, :meth:`Result.load`): ``metrics.json``,
 ``metadata.json`` and the trajectory, one row per sample with the columns
-:data:`COLUMNS` ``[dof]`` (3-DOF: :data:`CSV_COLUMNS`), in one of :data:`FORMATS`
+:data:`COLUMNS` ``[dof]`` (:func:`columns_of` its vehicle; planar: :data:`CSV_COLUMNS`), in one of :data:`FORMATS`
 (``trajectory.parquet``, ``trajectory.csv`` or none), written as a unit and checked as a
 unit when read: :mod:`auv_mujoco.result_files` describes the files and their checks.
 """
@@ -24,18 +25,28 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.metrics import compute_metrics, out_of_plane_excursions
+from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle
 
-__all__ = ["COLUMNS", "CSV_COLUMNS", "DOFS", "FORMATS", "Result"]
+__all__ = ["BY_WIDTH", "COLUMNS", "CSV_COLUMNS", "DOFS", "FORMATS", "Result", "columns_of"]
 
-DOFS = (3, 6)
-ETA_NAMES = {3: ("x", "y", "psi"), 6: ("x", "y", "z", "phi", "theta", "psi")}
-NU_NAMES = {3: ("u", "v", "r"), 6: ("u", "v", "w", "p", "q", "r")}
-TAU_NAMES = {3: ("X", "Y", "N"), 6: ("X", "Y", "Z", "K", "M", "N")}
 ETA_D_NAMES = ("x_d", "y_d", "psi_d")
-PLANAR = {3: slice(None), 6: [0, 1, 5]}  # the (x, y, psi) / (u, v, r) / (X, Y, N) columns
-COLUMNS = {dof: ("t", *ETA_NAMES[dof], *NU_NAMES[dof], *ETA_D_NAMES,
-                 *(f"tau_{n}" for n in TAU_NAMES[dof])) for dof in DOFS}
-CSV_COLUMNS = COLUMNS[3]
+
+
+def columns_of(vehicle: Vehicle) -> tuple[str, ...]:
+    """The trajectory columns of a run of ``vehicle``: ``t``, its ``eta``, its ``nu``,
+    ``x_d y_d psi_d``, then ``tau_`` and each of its ``tau`` names."""
+    return ("t", *vehicle.eta_names, *vehicle.nu_names, *ETA_D_NAMES,
+            *(f"tau_{n}" for n in vehicle.tau_names))
+
+
+# A run's width (its vehicle's dof, the ``dof`` a saved trajectory records) -> its vehicle.
+BY_WIDTH = {v.dof: v for v in VEHICLES.values()}
+DOFS = tuple(BY_WIDTH)
+ETA_NAMES = {dof: v.eta_names for dof, v in BY_WIDTH.items()}
+NU_NAMES = {dof: v.nu_names for dof, v in BY_WIDTH.items()}
+TAU_NAMES = {dof: v.tau_names for dof, v in BY_WIDTH.items()}
+COLUMNS = {dof: columns_of(v) for dof, v in BY_WIDTH.items()}
+CSV_COLUMNS = columns_of(PLANAR)
 FORMATS = ("parquet", "csv", "none")
 TRAJECTORY_FILES = {"parquet": "trajectory.parquet", "csv": "trajectory.csv"}
 
@@ -62,6 +73,12 @@ class Result:
         """3 (planar) or 6: the width of ``eta``, ``nu`` and ``tau``."""
         return int(np.shape(self.eta)[1])
 
+    @property
+    def vehicle(self) -> Vehicle:
+        """The vehicle this run moved: the one whose state is as wide as ``eta``
+        (:data:`BY_WIDTH`), so ``vehicles.vehicle_of(result)`` is it."""
+        return BY_WIDTH[self.dof]
+
     def planar_eta(self) -> np.ndarray:
         """(x, y, psi), shape (N, 3): ``eta`` itself for a 3-DOF run."""
         return self._planar(self.eta)
@@ -75,7 +92,10 @@ class Result:
         return self._planar(self.tau)
 
     def _planar(self, a: np.ndarray) -> np.ndarray:
-        return a if self.dof == 3 else np.ascontiguousarray(a[:, PLANAR[6]])
+        """The columns of ``a`` at the vehicle's ``planar_slots`` (``a`` itself when they
+        are all of its columns, in order)."""
+        slots = list(self.vehicle.planar_slots)
+        return a if slots == list(range(a.shape[1])) else np.ascontiguousarray(a[:, slots])
 
     @property
     def error(self) -> np.ndarray:
@@ -83,13 +103,14 @@ class Result:
         return self.eta_d - self.planar_eta()
 
     def metrics(self, t_from: float = 0.0) -> dict[str, float]:
-        """:func:`~auv_mujoco.metrics.compute_metrics` on the planar columns, plus for a
-        6-DOF run ``max_abs_z`` [m], ``max_abs_phi``, ``max_abs_theta`` [rad] over the
-        same window, and ``wall_s``."""
+        """:func:`~auv_mujoco.metrics.compute_metrics` on the planar columns, plus the
+        largest excursion of each out-of-plane coordinate the vehicle moves over the
+        same window (the free vehicle: ``max_abs_z`` [m], ``max_abs_phi``,
+        ``max_abs_theta`` [rad]; none for the planar one), and ``wall_s``."""
         out = compute_metrics(self.t, self.planar_eta(), self.eta_d, self.planar_tau(),
                               t_from=t_from)
-        if self.dof == 6:
-            out.update(out_of_plane_excursions(self.t, self.eta, t_from=t_from))
+        out.update(out_of_plane_excursions(self.t, self.eta, vehicle=self.vehicle,
+                                           t_from=t_from))
         out["wall_s"] = float(self.metadata.get("wall_s", float("nan")))
         return out
 

@@ -2,7 +2,8 @@
 
 :meth:`Result.save <auv_mujoco.result.Result.save>` writes a directory holding
 ``metrics.json``, ``metadata.json`` and the trajectory, one row per sample with the
-columns :data:`~auv_mujoco.result.COLUMNS` ``[dof]`` (3-DOF: ``t x y psi u v r x_d y_d
+columns :data:`~auv_mujoco.result.COLUMNS` ``[dof]``, those of the vehicle that moves
+``dof`` degrees of freedom (:func:`~auv_mujoco.result.columns_of`; 3-DOF: ``t x y psi u v r x_d y_d
 psi_d tau_X tau_Y tau_N``; 6-DOF: ``t x y z phi theta psi u v w p q r x_d y_d psi_d
 tau_X tau_Y tau_Z tau_K tau_M tau_N``), in one of :data:`~auv_mujoco.result.FORMATS`:
 
@@ -94,13 +95,11 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import atomic_directory, json_text, naming
 from auv_mujoco.jsonvalues import check_json, finite_float, refuse_constant
 from auv_mujoco.result import (
+    BY_WIDTH,
     COLUMNS,
     DOFS,
     ETA_D_NAMES,
-    ETA_NAMES,
     FORMATS,
-    NU_NAMES,
-    TAU_NAMES,
     TRAJECTORY_FILES,
 )
 
@@ -293,8 +292,9 @@ def _extra_text(name: str, obj) -> str:
 
 def _check_finite(result) -> None:
     """Every array holds real, finite numbers; else a ConfigError naming the column."""
-    names = dict(zip(FIELDS[1:], (ETA_NAMES[result.dof], NU_NAMES[result.dof], ETA_D_NAMES,
-                                  TAU_NAMES[result.dof]), strict=True))
+    vehicle = result.vehicle
+    names = dict(zip(FIELDS[1:], (vehicle.eta_names, vehicle.nu_names, ETA_D_NAMES,
+                                  vehicle.tau_names), strict=True))
     for field in FIELDS:
         a = np.asarray(getattr(result, field))
         if a.dtype.kind not in "fiub":
@@ -417,14 +417,14 @@ def load(directory):
     else:
         columns = _read_csv(path, contents[trajectory["file"]])
     _check_columns(path, columns, trajectory)
-    dof = trajectory["dof"]
+    vehicle = BY_WIDTH[trajectory["dof"]]
 
     def stack(names):
         return np.column_stack([columns[n] for n in names])
 
-    return Result(t=columns["t"], eta=stack(ETA_NAMES[dof]), nu=stack(NU_NAMES[dof]),
-                  eta_d=stack(ETA_D_NAMES), tau=stack([f"tau_{n}" for n in TAU_NAMES[dof]]),
-                  metadata=meta)
+    return Result(t=columns["t"], eta=stack(vehicle.eta_names), nu=stack(vehicle.nu_names),
+                  eta_d=stack(ETA_D_NAMES),
+                  tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta)
 
 
 def _check(path: Path, ok: bool, what: str, expected: str) -> None:
@@ -502,7 +502,8 @@ def _record(path: Path, record) -> dict:
         raise ConfigError(f"{path}: {where}file", name, f"{TRAJECTORY_FILES[fmt]!r}, listed "
                           "in its files")
     if field(trajectory, "dof", int, where) not in DOFS:
-        raise ConfigError(f"{path}: {where}dof", trajectory["dof"], "3 or 6")
+        raise ConfigError(f"{path}: {where}dof", trajectory["dof"],
+                          " or ".join(map(str, DOFS)))
     if field(trajectory, "rows", int, where) < 0:
         raise ConfigError(f"{path}: {where}rows", trajectory["rows"], "a count (>= 0)")
     digests = field(trajectory, "sha256", dict, where)

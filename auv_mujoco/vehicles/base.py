@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import dataclasses
 
-__all__ = ["ETA_NAMES", "NU_NAMES", "TAU_NAMES", "Vehicle"]
+__all__ = ["ETA_NAMES", "JOINTS", "NU_NAMES", "TAU_NAMES", "Vehicle"]
 
 ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
 NU_NAMES = ("u", "v", "w", "p", "q", "r")
 TAU_NAMES = ("X", "Y", "Z", "K", "M", "N")
+JOINTS = ("axes", "free")  # how a vehicle's MJCF model holds its pose (Vehicle.joint)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,6 +30,9 @@ class Vehicle:
     ``slots``: those degrees of freedom as indices into the 6-vectors (the planar
     vehicle: 0, 1, 5); ``planar_slots``: where (x, y, psi) sit in its own state;
     ``scene`` and ``body``: its MJCF scene and vehicle files under ``models/``;
+    ``joint``: how its model's qpos holds the pose: ``"axes"``, one slide or hinge joint
+    per slot (qpos = eta), or ``"free"``, one free joint (the position, then the unit
+    quaternion (w, x, y, z) of the ZYX Euler angles);
     ``actuators``: the names of its MuJoCo motors, one per slot;
     ``params``: the :class:`~auv_mujoco.params.AUVParams` fields its plant reads;
     ``fluid_params``: those its plant still reads under MuJoCo's own fluid model
@@ -49,11 +53,14 @@ class Vehicle:
     scenario: tuple[str, ...] = ()
     gains: tuple[str, ...] = ()
     description: str = ""
+    joint: str = "axes"
 
     def __post_init__(self):
         if len(self.slots) != self.dof or len(self.actuators) != self.dof:
             raise ValueError(f"vehicle {self.name!r}: slots and actuators need {self.dof} "
                              "entries each")
+        if self.joint not in JOINTS:
+            raise ValueError(f"vehicle {self.name!r}: joint must be one of {JOINTS}")
         if not set(self.fluid_params) <= set(self.params):
             raise ValueError(f"vehicle {self.name!r}: fluid_params must be among params")
 

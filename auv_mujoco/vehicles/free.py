@@ -22,6 +22,6 @@ FREE = Vehicle(
     params=TABLE1 + OUT_OF_PLANE_FIELDS,
     fluid_params=("mass", "inertia_x", "inertia_y", "inertia_z", "buoyancy_ratio",
                   "metacentric_height", "gravity"),
-    scenario=("thrust_offset",), gains=ATTITUDE_GAINS,
+    scenario=("thrust_offset",), gains=ATTITUDE_GAINS, joint="free",
     description="the same hull free in six degrees of freedom, with buoyancy, restoring "
                 "and a thrust line off the centre of gravity")

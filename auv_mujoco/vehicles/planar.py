@@ -13,5 +13,5 @@ TABLE1 = ("mass", "inertia_z", "X_u", "Y_v", "N_r", "X_udot", "Y_vdot", "N_rdot"
 PLANAR = Vehicle(
     name="planar", dof=3, slots=(0, 1, 5), scene="scene.xml", body="auv.xml",
     actuators=("surge", "sway", "yaw_moment"),
-    params=TABLE1, fluid_params=("mass", "inertia_z"),
+    params=TABLE1, fluid_params=("mass", "inertia_z"), joint="axes",
     description="the paper's planar AUV: surge x, sway y, yaw psi (Table 1)")
