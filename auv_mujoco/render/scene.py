@@ -7,9 +7,13 @@ llvmpipe): no multisampling, shadows, reflections or skybox. The travelled path 
 the reference are appended as line geoms after ``mjv_updateScene``; the scene's own
 fixed markers (site group 2) are hidden so that any reference is drawn correctly.
 
-A 6-DOF result (``eta`` of six columns) is replayed on ``models/scene6.xml``'s free
-vehicle: position and the quaternion of its Euler angles into the free joint's qpos,
-with depth, roll and pitch in the overlay; a planar result is drawn exactly as before.
+A result is replayed on its vehicle's scene (:attr:`Vehicle.scene
+<auv_mujoco.vehicles.Vehicle.scene>`: ``models/scene.xml`` for the planar vehicle,
+``scene6.xml`` for the free one), its pose written into qpos as the vehicle's
+:attr:`~auv_mujoco.vehicles.Vehicle.joint` holds it (:data:`JOINTS`: one value per
+slide or hinge joint, or a free joint's position and the quaternion of its Euler
+angles), with each out-of-plane coordinate the vehicle moves (depth, roll, pitch) in
+the overlay.
 
 Requires ``MUJOCO_GL`` to be set before ``mujoco`` is imported (see ``backend``).
 """
@@ -22,12 +26,13 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import RenderError
-from auv_mujoco.mujoco.model import DEFAULT_MODEL, load_model, resolve_ids
-from auv_mujoco.mujoco.vehicle6 import DEFAULT_MODEL6, resolve_ids6
+from auv_mujoco.mujoco.model import MODELS_DIR, load_model, resolve_ids
+from auv_mujoco.mujoco.vehicle6 import resolve_ids6
 from auv_mujoco.render.polyline import simplify
 from auv_mujoco.render.settings import RenderSettings
+from auv_mujoco.vehicles import PLANAR, Vehicle, vehicle_of
 
-__all__ = ["FrameRenderer", "Track"]
+__all__ = ["JOINTS", "FrameRenderer", "Joint", "Track"]
 
 PATH_DEPTH = -0.3  # [m] z of the travelled path, below the hull's axis
 REFERENCE_DEPTH = -0.32  # [m] z of the reference, just under the travelled path
@@ -46,13 +51,50 @@ _MARKER_GROUP = 2  # site group of scene.xml's fixed reference markers
 _EYE = np.eye(3).ravel()
 
 
+def _free_qpos(vehicle: Vehicle, eta: np.ndarray) -> np.ndarray:
+    """(F, 7): the position, then the quaternion (w, x, y, z) of (phi, theta, psi)."""
+    from auv_mujoco.laws.vehicle6 import quaternion
+
+    q = getattr(quaternion, "py_func", quaternion)  # plain Python: no compiling
+    position = eta[:, [vehicle.slots.index(s) for s in (0, 1, 2)]]
+    angles = eta[:, [vehicle.slots.index(s) for s in (3, 4, 5)]]
+    quat = np.array([q(*row) for row in angles], dtype=float).reshape(-1, 4)
+    return np.column_stack([position, quat])
+
+
+@dataclasses.dataclass(frozen=True)
+class Joint:
+    """How a kind of vehicle joint holds a pose: ``resolve(model, path)`` its ids in a
+    compiled model, ``addresses(ids)`` the qpos entries it fills, ``qpos(vehicle, eta)``
+    the values of those entries for each row of ``eta`` (F, dof)."""
+
+    resolve: object
+    addresses: object
+    qpos: object
+
+
+# Vehicle.joint -> how its pose goes into qpos.
+JOINTS = {
+    "axes": Joint(resolve=lambda model, path: resolve_ids(model),
+                  addresses=lambda ids: list(ids.qpos),
+                  qpos=lambda vehicle, eta: eta),
+    "free": Joint(resolve=resolve_ids6,
+                  addresses=lambda ids: list(range(ids.qpos, ids.qpos + 7)),
+                  qpos=_free_qpos),
+}
+# Out-of-plane slots -> (overlay label, value shown): depth as a length, angles in degrees.
+_OVERLAY = {2: ("z", lambda x: _fmt_length(float(x))),
+            3: ("roll", lambda x: f"{np.degrees(x):+.3f} deg"),
+            4: ("pitch", lambda x: f"{np.degrees(x):+.3f} deg")}
+
+
 @dataclasses.dataclass(frozen=True)
 class Track:
     """One pane's replay data at the video's frame times: ``t (F,)`` [s], ``eta``
-    ``(F, 3)`` (or ``(F, 6)`` for a 6-DOF run) and ``eta_d`` ``(F, 3)`` earth frame,
-    ``reference`` ``(P, 3)`` the whole reference path (decimated), and the pane's title
-    (e.g. ``"hybrid · mujoco"``). A 6-DOF track also has ``quaternion`` ``(F, 4)`` (w,
-    x, y, z) of its attitude."""
+    ``(F, dof)`` of ``vehicle`` and ``eta_d`` ``(F, 3)`` earth frame, ``reference``
+    ``(P, 3)`` the whole reference path (decimated), the pane's title (e.g.
+    ``"hybrid · mujoco"``), and ``qpos`` ``(F, n)``: each frame's pose as the vehicle's
+    joint holds it (:data:`JOINTS`; the free vehicle: position and quaternion)."""
 
     title: str
     t: np.ndarray
@@ -61,7 +103,8 @@ class Track:
     reference: np.ndarray
     speed: float
     vertices: np.ndarray  # frame indices of the simplified travelled path
-    quaternion: np.ndarray | None = None  # (F, 4), 6-DOF tracks only
+    vehicle: Vehicle = PLANAR
+    qpos: np.ndarray | None = None  # (F, n): the pose in the vehicle's joint's qpos
 
     @property
     def dof(self) -> int:
@@ -75,16 +118,12 @@ class Track:
         ref = result.eta_d[:, :2]
         meta = result.metadata
         eta = result.eta[idx]
-        quat = None
-        if eta.shape[1] == 6:
-            from auv_mujoco.laws.vehicle6 import quaternion
-
-            q = getattr(quaternion, "py_func", quaternion)  # plain Python: no compiling
-            quat = np.array([q(*row[3:6]) for row in eta], dtype=float).reshape(-1, 4)
+        vehicle = vehicle_of(result)
         return cls(title=title or f"{meta.get('controller', '?')} | {meta.get('engine', '?')}",
                    t=result.t[idx], eta=eta, eta_d=result.eta_d[idx],
                    reference=ref[simplify(ref, max_vertices=n)], speed=settings.speed,
-                   vertices=simplify(eta[:, :2], max_vertices=n), quaternion=quat)
+                   vertices=simplify(eta[:, :2], max_vertices=n), vehicle=vehicle,
+                   qpos=JOINTS[vehicle.joint].qpos(vehicle, eta))
 
 
 def _fmt_length(x: float, sign: str = "+") -> str:
@@ -150,21 +189,21 @@ def _add_target(scene, pos) -> None:
 
 
 class FrameRenderer:
-    """Renders frames of ``n_panes`` tracks side by side, ``width * n_panes`` x ``height``."""
+    """Renders frames of ``n_panes`` tracks of ``vehicle`` (a :class:`Vehicle` or its
+    name) side by side, ``width * n_panes`` x ``height``, on ``model_path`` (default
+    the vehicle's scene)."""
 
     def __init__(self, settings: RenderSettings, n_panes: int = 1, model_path=None,
-                 dof: int = 3):
+                 vehicle: Vehicle | str = PLANAR):
         self.settings = settings
         self.n_panes = n_panes
-        self.dof = dof
+        self.vehicle = vehicle_of(vehicle)
         w, h = settings.width, settings.height
-        if dof == 6:
-            model_path = DEFAULT_MODEL6 if model_path is None else model_path
-            self.model = load_model(model_path)
-            self.ids = resolve_ids6(self.model, model_path)
-        else:
-            self.model = load_model(model_path)
-            self.ids = resolve_ids(self.model)
+        joint = JOINTS[self.vehicle.joint]
+        model_path = MODELS_DIR / self.vehicle.scene if model_path is None else model_path
+        self.model = load_model(model_path)
+        self.ids = joint.resolve(self.model, model_path)
+        self._qpos = joint.addresses(self.ids)
         self.camera = self._camera(model_path)
         self.seabed_z = _plain_seabed(self.model)
         vis = self.model.vis
@@ -201,22 +240,16 @@ class FrameRenderer:
             if cam.fixedcamid < 0:
                 names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_CAMERA, i)
                          for i in range(self.model.ncam)]
-                raise RenderError(f"the model {model_path or DEFAULT_MODEL} has no camera named "
+                raise RenderError(f"the model {model_path} has no camera named "
                                   f"{s.camera!r} (its cameras: "
                                   f"{', '.join(map(repr, names)) or 'none'})")
         return cam
 
     def _scene_for(self, track: Track, k: int) -> None:
-        if track.dof != self.dof:
-            raise RenderError(f"a {track.dof}-DOF track on a renderer of the {self.dof}-DOF "
-                              "vehicle")
-        if self.dof == 6:  # the free joint: position, then the quaternion (w, x, y, z)
-            a = self.ids.qpos
-            self.data.qpos[a: a + 3] = track.eta[k, :3]
-            self.data.qpos[a + 3: a + 7] = track.quaternion[k]
-        else:
-            for i, adr in enumerate(self.ids.qpos):
-                self.data.qpos[adr] = track.eta[k, i]
+        if track.vehicle != self.vehicle:
+            raise RenderError(f"a {track.dof}-DOF track on a renderer of the "
+                              f"{self.vehicle.dof}-DOF vehicle")
+        self.data.qpos[self._qpos] = track.qpos[k]
         mujoco.mj_kinematics(self.model, self.data)  # bodies, geoms, sites; not cameras
         mujoco.mj_comPos(self.model, self.data)  # subtree_com, which the tracking camera uses
         # Poses of the model's cameras (cam_xpos, cam_xmat), which a fixed MjvCamera
@@ -241,11 +274,11 @@ class FrameRenderer:
         left = "\n".join((track.title, "t", "e_x", "e_y", "|e|"))
         right = "\n".join((f"x{track.speed:g}", f"{track.t[k]:7.1f} s", _fmt_length(e[0]),
                            _fmt_length(e[1]), _fmt_length(float(np.hypot(*e)), "")))
-        if track.dof == 6:
-            z, phi, theta = track.eta[k, 2:5]
-            left += "\nz\nroll\npitch"
-            right += (f"\n{_fmt_length(float(z))}\n{np.degrees(phi):+.3f} deg"
-                      f"\n{np.degrees(theta):+.3f} deg")
+        for i, slot in enumerate(track.vehicle.slots):
+            if slot in _OVERLAY:
+                label, shown = _OVERLAY[slot]
+                left += f"\n{label}"
+                right += f"\n{shown(track.eta[k, i])}"
         mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT,
                            viewport, left, right, self.context)
 

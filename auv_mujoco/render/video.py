@@ -90,14 +90,15 @@ class VideoRenderer:
 
         ``progress(n)`` is called with the number of frames encoded since the last call.
         ``settings``: this video's own (e.g. another camera; default the renderer's).
-        The results are all planar (models/scene.xml, or the renderer's model) or all
-        6-DOF (models/scene6.xml unless the renderer was given a model).
+        The results are all of one vehicle, drawn on its scene (models/scene.xml for
+        the planar one, scene6.xml for the free one) unless the renderer was given a
+        model.
         """
         if self._pool is None:
             raise RenderError("VideoRenderer.write called outside its 'with' block")
         settings = settings or self.settings
         tracks = make_tracks(results, settings, titles)
-        if len({t.dof for t in tracks}) > 1:
+        if len({t.vehicle.name for t in tracks}) > 1:
             raise RenderError("cannot show planar and 6-DOF results in one video")
         job = RenderJob(tracks, settings, self.model_path)
         path = Path(path)

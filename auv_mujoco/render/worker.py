@@ -35,9 +35,9 @@ class RenderJob:
         return int(self.tracks[0].t.shape[0])
 
     @property
-    def dof(self) -> int:
-        """3 (the planar vehicle, models/scene.xml) or 6 (the free one, scene6.xml)."""
-        return self.tracks[0].dof
+    def vehicle(self):
+        """The tracks' vehicle (its scene is the default model)."""
+        return self.tracks[0].vehicle
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -46,12 +46,13 @@ class RenderJob:
 
 
 def _renderer(job: RenderJob) -> FrameRenderer:
-    key = (job.settings, len(job.tracks), job.model_path, job.dof)
+    key = (job.settings, len(job.tracks), job.model_path, job.vehicle.name)
     if key not in _CACHE:
         for old in _CACHE.values():
             old.close()
         _CACHE.clear()
-        _CACHE[key] = FrameRenderer(job.settings, len(job.tracks), job.model_path, job.dof)
+        _CACHE[key] = FrameRenderer(job.settings, len(job.tracks), job.model_path,
+                                       job.vehicle)
     return _CACHE[key]
 
 
