@@ -76,10 +76,9 @@ __all__ = ["ENV_IDS", "AUVEnv", "GymControllerPolicy", "env_id", "make_registere
 
 _KEYWORDS = ("task", "task_kwargs", "environment_kwargs", "render_mode", "width", "height",
              "camera")
-# Parts of an observation that are sines and cosines (bounded by [-1, 1]): name -> indices.
-_UNIT_PARTS = {"pose": (2, 3), "target": (2, 3)}
-# The 6-DOF pose (x, y, sin psi, cos psi, z, sin/cos roll, sin/cos pitch).
-_UNIT_PARTS_BY_SIZE = {("pose", 9): (2, 3, 5, 6, 7, 8)}
+# Parts of an observation that are sines and cosines (bounded by [-1, 1]): name -> indices
+# (the pose's: its vehicle's, Physics.pose_units).
+_UNIT_PARTS = {"target": (2, 3)}
 
 
 def env_id(task: str) -> str:
@@ -129,11 +128,12 @@ class AUVEnv(gymnasium.Env):
                                        np.float64)
         self.observation_slices: dict[str, slice] = {}
         low, high, start = [], [], 0
+        units = {**_UNIT_PARTS, "pose": physics.pose_units()}
         for name, part in self.dm_env.observation_spec().items():
             size = int(np.prod(part.shape, dtype=int))
             self.observation_slices[name] = slice(start, start + size)
             lo, hi = np.full(size, -np.inf), np.full(size, np.inf)
-            for i in _UNIT_PARTS_BY_SIZE.get((name, size), _UNIT_PARTS.get(name, ())):
+            for i in units.get(name, ()):
                 lo[i], hi[i] = -1.0, 1.0
             low.append(lo)
             high.append(hi)

@@ -47,7 +47,7 @@ COMMANDS = {
     "fluid": "python -m auv_mujoco.studies.fluid_table",
 }
 COMMANDS["fluid-open-loop"] = COMMANDS["fluid"]
-COMMANDS["six_dof"] = "python -m auv_mujoco.studies.agreement6"
+COMMANDS["six_dof"] = "python -m auv_mujoco.studies.comparison --vehicle free"
 STUDY_RUNS = {  # label -> (controller, options); the paper scenario: 100 s, 1 ms, 0.1 N
     "fsmc": ("fsmc", {}),
     "hybrid": ("hybrid", {}),
@@ -248,8 +248,9 @@ def measure_fluid_open_loop(values: dict, cache: dict) -> None:
 
 
 def measure_six_dof(values: dict) -> None:
-    """The 6-DOF cross-validation and planar reduction (``auv_mujoco.studies.agreement6``)."""
-    from auv_mujoco.studies.agreement6 import measure as agreement
+    """The 6-DOF cross-validation and planar reduction (``auv_mujoco.studies.comparison
+    --vehicle free``)."""
+    from auv_mujoco.studies.comparison import free_agreement as agreement
 
     for label, row in agreement().items():
         values[f"six_dof.{label}"] = [float(x) for x in row]
@@ -390,7 +391,7 @@ def table_calibration(v: dict) -> str:
 
 
 def table_six_dof(v: dict) -> str:
-    from auv_mujoco.studies.agreement6 import format_table
+    from auv_mujoco.studies.comparison import format_table
 
     return format_table({k.removeprefix("six_dof."): v[k] for k in list(v)
                          if k.startswith("six_dof.")})

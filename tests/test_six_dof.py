@@ -15,8 +15,7 @@ from auv_mujoco.laws import vehicle6 as law6
 from auv_mujoco.laws.control import attitude_tau
 from auv_mujoco.laws.records import vehicle6
 from auv_mujoco.runconfig import RunConfig
-from auv_mujoco.studies.agreement6 import CURRENT, THRUST_OFFSET, OpenLoop6
-from auv_mujoco.studies.comparison import OpenLoopProfile
+from auv_mujoco.studies.comparison import CURRENT, THRUST_OFFSET, OpenLoop6, OpenLoopProfile
 
 P = AUVParams()
 LEVEL = law6.rotation(1.0, 0.0, 0.0, 0.0)

@@ -21,6 +21,7 @@ from auv_mujoco import suite  # first: it picks the off-screen GL backend
 from auv_mujoco.controllers import ControllerGains, make_controller
 from auv_mujoco.engines import make_engine
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.mujoco import DEFAULT_MODEL
 from auv_mujoco.noise import disturbance_sequence
 from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import SineReference
@@ -308,7 +309,7 @@ def test_noise_is_eq33_seeded_from_the_task_random_state():
 
 
 def test_passive_callback_is_installed_only_while_the_suite_steps():
-    plain = mujoco.MjModel.from_xml_path(str(suite.auv.DEFAULT_MODEL))
+    plain = mujoco.MjModel.from_xml_path(str(DEFAULT_MODEL))
     data = mujoco.MjData(plain)
     data.qvel[:2] = (1.0, 0.5)
     before = mujoco.get_mjcb_passive()

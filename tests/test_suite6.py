@@ -16,8 +16,9 @@ from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.simulate import simulate
-from auv_mujoco.suite.auv import Physics6
+from auv_mujoco.suite.auv import Physics
 from auv_mujoco.suite.policy import ControllerPolicy, run_episode
+from auv_mujoco.vehicles import FREE
 
 TASK = "depth_track"
 NAMES = ("surge", "sway", "heave", "roll_moment", "pitch_moment", "yaw_moment")
@@ -49,7 +50,7 @@ def test_specs():
     shapes = {name: s.shape for name, s in env.observation_spec().items()}
     assert shapes == {"pose": (9,), "velocity": (6,), "reference": (2,),
                       "reference_velocity": (2,), "error": (2,), "depth": (1,)}
-    assert isinstance(env.physics, Physics6)
+    assert isinstance(env.physics, Physics) and env.physics.vehicle is FREE
     assert env.control_timestep() == pytest.approx(0.01)
     assert suite.load(TASK)._step_limit == pytest.approx(100.0 / 0.01)
     np.testing.assert_array_equal(env.physics.named.model.actuator_ctrlrange["heave"],

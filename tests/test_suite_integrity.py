@@ -111,7 +111,6 @@ def test_bad_keywords_are_config_errors_before_anything_is_built(task, task_kwar
                                                                   env_kwargs, message,
                                                                   monkeypatch):
     monkeypatch.setattr(auv.Physics, "from_table1", None)  # nothing may be built
-    monkeypatch.setattr(auv.Physics6, "from_table1", None)
     with pytest.raises(ConfigError) as info:
         suite.load(task, task_kwargs, env_kwargs)
     assert str(info.value) == message

@@ -3,15 +3,16 @@
 Tasks (``ALL_TASKS``): ``track_lissajous`` (the paper's path), ``track_noise`` (with
 the Eq. 33 disturbance), ``track_circle``, ``station_keep``, and ``depth_track`` (the
 vehicle free in six degrees of freedom on the paper's path, holding depth and level
-attitude). ``task_kwargs`` go to the task factory (``random``, ``time_limit`` [s],
-a whole number of control steps, ``thrust_limits``, ``noise_std`` for ``track_noise``,
-``depth_offset``, ``tilt_offset`` for ``depth_track``: :data:`TASK_OPTIONS`, every one
-acting; any other is refused); ``environment_kwargs`` to ``control.Environment``
-(``control_timestep`` [s], default 0.01, a whole number of 1 ms physics steps;
-``flat_observation``...). An environment after ``close()``, copied or pickled: see
-:mod:`auv_mujoco.suite.common`. ``policy`` runs
-the study's controllers as dm_env policies. See ``README.md`` beside this file for
-adding the domain to ``dm_control.suite``.
+attitude); each task's vehicle (:data:`TASK_VEHICLES`) selects its model, motors,
+thrust limits and observed pose. ``task_kwargs`` go to the task factory (``random``,
+``time_limit`` [s], a whole number of control steps, ``thrust_limits``, ``noise_std``
+for ``track_noise``, ``depth_offset``, ``tilt_offset`` for ``depth_track``:
+:data:`TASK_OPTIONS`, every one acting; any other is refused); ``environment_kwargs``
+to ``control.Environment`` (``control_timestep`` [s], default 0.01, a whole number of
+1 ms physics steps; ``flat_observation``...). An environment after ``close()``, copied
+or pickled: see :mod:`auv_mujoco.suite.common`. ``policy`` runs the study's controllers
+as dm_env policies. See ``README.md`` beside this file for adding the domain to
+``dm_control.suite``.
 
 Importing this package on a machine without a display, with ``MUJOCO_GL`` unset, sets
 ``MUJOCO_GL`` to an off-screen backend (``egl``, else ``osmesa``) before dm_control is
@@ -28,7 +29,7 @@ from auv_mujoco.errors import ConfigError  # noqa: E402
 from auv_mujoco.suite import auv  # noqa: E402
 from auv_mujoco.suite.actions import THRUST_LIMITS, THRUST_LIMITS6  # noqa: E402
 from auv_mujoco.suite.common import CONTROL_TIMESTEP, REWARD  # noqa: E402
-from auv_mujoco.suite.options import TASK_OPTIONS  # noqa: E402
+from auv_mujoco.suite.options import TASK_OPTIONS, TASK_VEHICLES  # noqa: E402
 from auv_mujoco.suite.policy import ControllerPolicy  # noqa: E402
 
 __all__ = [
@@ -38,6 +39,7 @@ __all__ = [
     "REWARD",
     "TASKS_BY_TAG",
     "TASK_OPTIONS",
+    "TASK_VEHICLES",
     "THRUST_LIMITS",
     "THRUST_LIMITS6",
     "ControllerPolicy",

@@ -1,6 +1,6 @@
 """The AUV tasks' actions: the body-frame limits an action of +-1 commands, one per
-actuator (planar: surge, sway, yaw moment; 6-DOF: the six motors), and the check of an
-action before it reaches MuJoCo."""
+actuator of the vehicle (:data:`LIMITS`, by vehicle: planar: surge, sway, yaw moment;
+free: the six motors), and the check of an action before it reaches MuJoCo."""
 
 from __future__ import annotations
 
@@ -11,9 +11,10 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.validation import check_positive, check_vector
+from auv_mujoco.vehicles import FREE, PLANAR, Vehicle, vehicle_of
 
-__all__ = ["THRUST_LIMITS", "THRUST_LIMITS6", "ThrustLimits", "ThrustLimits6", "check_action",
-           "limit_actuators", "thrust_limits"]
+__all__ = ["LIMITS", "THRUST_LIMITS", "THRUST_LIMITS6", "ThrustLimits", "ThrustLimits6",
+           "check_action", "limit_actuators", "limits_of", "thrust_limits"]
 
 
 class _Limits:
@@ -65,11 +66,22 @@ class ThrustLimits6(_Limits):
 
 THRUST_LIMITS = ThrustLimits()
 THRUST_LIMITS6 = ThrustLimits6()
+# Vehicle name -> its limits' type, one field per motor (Vehicle.actuators, in order).
+LIMITS: dict[str, type] = {PLANAR.name: ThrustLimits, FREE.name: ThrustLimits6}
+for _name, _kind in LIMITS.items():
+    assert _kind().names == vehicle_of(_name).actuators, _name
 
 
-def thrust_limits(value, kind: type = ThrustLimits):
-    """None (``kind``'s defaults), a ``kind`` (:class:`ThrustLimits` or
-    :class:`ThrustLimits6`), or one limit per actuator in its order."""
+def limits_of(vehicle: Vehicle | str) -> type:
+    """The limits' type of ``vehicle`` (a :class:`Vehicle` or its name)."""
+    return LIMITS[vehicle_of(vehicle).name]
+
+
+def thrust_limits(value, vehicle: Vehicle | str = PLANAR):
+    """The limits of ``vehicle``'s motors: None (its defaults), a value of its type
+    (:data:`LIMITS`: :class:`ThrustLimits` or :class:`ThrustLimits6`), or one limit per
+    actuator in its order."""
+    kind = limits_of(vehicle)
     if value is None:
         return kind()
     if isinstance(value, kind):

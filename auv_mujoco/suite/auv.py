@@ -1,16 +1,21 @@
-"""AUV domain: the paper's planar AUV (Table 1) as a dm_control suite domain, and the
-AUV free in six degrees of freedom (``depth_track``; :mod:`auv_mujoco.suite.auv6`).
+"""AUV domain: the paper's planar AUV (Table 1) and the same hull free in six degrees
+of freedom as a dm_control suite domain.
 
-Reads like dm_control's ``cartpole.py``: the model, the task factories, a ``Physics``
-with named accessors, the ``Task`` classes. The model is ``models/scene.xml`` with the
-MuJoCo engine's ``table1`` hydrodynamics (:mod:`auv_mujoco.mujoco`: native added mass
-and damping, the applied terms as ``mjcb_passive``, installed only while this physics
-steps or forwards), so the suite and ``engine="mujoco"`` integrate one vehicle (docs/mujoco.md).
+Reads like dm_control's ``cartpole.py``: the task factories, the ``Task`` classes; the
+``Physics`` (one class, built from the task's :class:`~auv_mujoco.vehicles.Vehicle`:
+its model, motors and state, :mod:`auv_mujoco.suite.physics`) carries the MuJoCo
+engine's ``table1`` hydrodynamics (native added mass and damping, the applied terms as
+``mjcb_passive``, installed only while this physics steps or forwards), so the suite
+and ``engine="mujoco"`` integrate one vehicle (docs/mujoco.md, docs/six_dof.md). Each
+task's vehicle is declared in :data:`~auv_mujoco.suite.options.TASK_VEHICLES`: the
+planar tasks, and ``depth_track`` on the free vehicle.
 
-Frames and units: ``eta = (x, y, psi)`` earth frame [m, m, rad]; ``nu = (u, v, r)`` body
-frame [m/s, m/s, rad/s]. An action ``a`` in [-1, 1]^3 commands the body-frame
-``tau = a * limits`` (X [N], Y [N], N [N m]; default ``THRUST_LIMITS``), held over the
-control step.
+Frames and units: ``eta`` earth frame [m, rad] and ``nu`` body frame [m/s, rad/s], of
+the vehicle's slots (planar ``(x, y, psi)``, ``(u, v, r)``; free ``(x, y, z, phi,
+theta, psi)``, ``(u, v, w, p, q, r)``, MuJoCo's z up). An action ``a`` in [-1, 1]^n,
+one per motor, commands the body-frame ``tau = a * limits`` (planar X [N], Y [N],
+N [N m], default ``THRUST_LIMITS``; free X, Y, Z [N], K, M, N [N m], default
+``THRUST_LIMITS6``), held over the control step.
 """
 
 from __future__ import annotations
@@ -18,49 +23,32 @@ from __future__ import annotations
 import collections
 import math
 
-import mujoco as mj
 import numpy as np
 from dm_control.utils import containers
 
-from auv_mujoco.dynamics import R_matrix, wrap_angle
+from auv_mujoco.dynamics import wrap_angle
 from auv_mujoco.errors import ConfigError
-from auv_mujoco.mujoco import DEFAULT_MODEL, load_model, resolve_ids
-from auv_mujoco.mujoco.hydrodynamics import configure
-from auv_mujoco.params import AUVParams
 from auv_mujoco.reference import CircleReference, SineReference
-from auv_mujoco.suite.actions import THRUST_LIMITS, ThrustLimits, limit_actuators
-from auv_mujoco.suite.auv6 import TIME_LIMIT6, DepthTrack, Physics6
 from auv_mujoco.suite.common import (
     REWARD,
     AUVEnvironment,
     AUVTask,
     HoldReference,
-    PassivePhysics,
-    Table1Terms,
 )
-from auv_mujoco.suite.options import check_environment_kwargs, check_task_kwargs
+from auv_mujoco.suite.options import TASK_VEHICLES, check_environment_kwargs, check_task_kwargs
+from auv_mujoco.suite.physics import Physics, get_model
 from auv_mujoco.validation import check_positive
+from auv_mujoco.vehicles import PLANAR, vehicle_of
 
-__all__ = ["SUITE", "TIME_LIMITS", "build", "DepthTrack", "Physics", "Physics6", "StationKeep",
-           "Track", "TrackDisturbed", "get_model"]
+__all__ = ["SUITE", "TIME_LIMITS", "build", "DepthTrack", "Physics", "StationKeep", "Track",
+           "TrackDisturbed", "get_model"]
 
 # Per-task default time limits [s]: the paper's 100 s run, one lap of the circle (an
 # episode is a whole number of control steps: the default is rounded up to one).
 TIME_LIMITS = {"track_lissajous": 100.0, "track_noise": 100.0,
                "track_circle": 2.0 * math.pi / CircleReference().omega, "station_keep": 20.0,
-               "depth_track": TIME_LIMIT6}
+               "depth_track": 100.0}
 SUITE = containers.TaggedTasks()
-
-
-def get_model(params: AUVParams | None = None,
-              limits: ThrustLimits = THRUST_LIMITS) -> tuple[mj.MjModel, Table1Terms]:
-    """Compile ``models/scene.xml`` with Table 1 written in as the MuJoCo engine does
-    (``configure("table1", ...)``); actuator ctrlrange set to +-``limits``."""
-    model = load_model(DEFAULT_MODEL)
-    ids = resolve_ids(model, DEFAULT_MODEL)
-    coefficients = configure("table1", model, ids, AUVParams() if params is None else params)
-    limit_actuators(model, ids.actuators, limits)
-    return model, Table1Terms(ids=ids, coefficients=coefficients)
 
 
 def build(task_name: str, task_kwargs=None, environment_kwargs=None) -> AUVEnvironment:
@@ -69,8 +57,8 @@ def build(task_name: str, task_kwargs=None, environment_kwargs=None) -> AUVEnvir
     env_kwargs = check_environment_kwargs(environment_kwargs)
     kwargs = check_task_kwargs(task_name, task_kwargs, env_kwargs["n_sub_steps"],
                                TIME_LIMITS[task_name])
-    physics, task = _BUILDERS[task_name](**{k: v for k, v in kwargs.items()
-                                            if k != "time_limit"})
+    task = _BUILDERS[task_name](**{k: v for k, v in kwargs.items() if k != "time_limit"})
+    physics = Physics.from_table1(limits=task.limits, vehicle=task.vehicle)
     return AUVEnvironment(task_name, physics, task, kwargs, env_kwargs)
 
 
@@ -78,8 +66,9 @@ _BUILDERS = {}
 
 
 def _task(*tags):
-    """Register ``builder(**task_kwargs) -> (physics, task)`` as the dm_control factory
-    ``name(time_limit=None, ..., environment_kwargs=None)`` of the same name."""
+    """Register ``builder(**task_kwargs) -> task`` (the task on its vehicle,
+    :func:`_vehicle`; :func:`build` makes the vehicle's physics) as the dm_control
+    factory ``name(time_limit=None, ..., environment_kwargs=None)`` of the same name."""
     def register(builder):
         name = builder.__name__
         _BUILDERS[name] = builder
@@ -97,90 +86,63 @@ def _task(*tags):
 @_task("benchmarking", "tracking", "no_reward_visualization")
 def track_lissajous(random=None, thrust_limits=None):
     """The paper's path x_d = 8 sin(0.01 t), y_d = 10 sin(0.01 t) (Section 6)."""
-    return _planar(Track(SineReference(), random=random, limits=thrust_limits))
+    return Track(SineReference(), random=random, limits=thrust_limits,
+                 vehicle=_vehicle("track_lissajous"))
 
 
 @_task("benchmarking", "tracking", "no_reward_visualization")
 def track_noise(random=None, noise_std=0.1, thrust_limits=None):
     """The paper's path under the Eq. 33 disturbance E ~ N(0, noise_std^2) [N, N, N m]."""
-    return _planar(TrackDisturbed(SineReference(), noise_std=noise_std, random=random,
-                                  limits=thrust_limits))
+    return TrackDisturbed(SineReference(), noise_std=noise_std, random=random,
+                          limits=thrust_limits, vehicle=_vehicle("track_noise"))
 
 
 @_task("benchmarking", "tracking", "no_reward_visualization")
 def track_circle(random=None, thrust_limits=None):
     """A 5 m circle at 0.05 rad/s (``CircleReference``); the default is one lap."""
-    return _planar(Track(CircleReference(), random=random, limits=thrust_limits))
+    return Track(CircleReference(), random=random, limits=thrust_limits,
+                 vehicle=_vehicle("track_circle"))
 
 
 @_task("benchmarking", "station", "no_reward_visualization")
 def station_keep(random=None, thrust_limits=None):
     """Hold a random target pose from a random initial offset."""
-    return _planar(StationKeep(random=random, limits=thrust_limits))
+    return StationKeep(random=random, limits=thrust_limits, vehicle=_vehicle("station_keep"))
 
 
 @_task("benchmarking", "tracking", "six_dof", "no_reward_visualization")
 def depth_track(random=None, thrust_limits=None, depth_offset=0.5, tilt_offset=0.1):
-    """The 6-DOF vehicle on the paper's path, holding z = 0 and level attitude, from a
+    """The free vehicle on the paper's path, holding z = 0 and level attitude, from a
     random depth (+-depth_offset [m]) and roll and pitch (+-tilt_offset [rad])."""
-    task = DepthTrack(SineReference(), random=random, limits=thrust_limits,
-                      depth_offset=depth_offset, tilt_offset=tilt_offset)
-    return Physics6.from_table1(limits=task.limits), task
+    return DepthTrack(SineReference(), random=random, limits=thrust_limits,
+                      depth_offset=depth_offset, tilt_offset=tilt_offset,
+                      vehicle=_vehicle("depth_track"))
 
 
-def _planar(task):
-    return Physics.from_table1(limits=task.limits), task
+def _vehicle(task_name: str):
+    """The vehicle of task ``task_name``, as :data:`~.options.TASK_VEHICLES` declares it."""
+    return vehicle_of(TASK_VEHICLES[task_name])
 
 
-class Physics(PassivePhysics):
-    """The planar AUV: dm_control physics whose steps and forwards carry the table1
-    terms (:class:`~auv_mujoco.suite.common.PassivePhysics`).
-
-    Build it with :meth:`from_table1`.
-    """
-
-    @classmethod
-    def from_table1(cls, params: AUVParams | None = None,
-                    limits: ThrustLimits = THRUST_LIMITS) -> Physics:
-        return cls.from_terms(*get_model(params, limits))
-
-    def _bind(self, ids) -> None:
-        self._qpos, self._dof = list(ids.qpos), list(ids.dof)
-
-    def pose(self) -> np.ndarray:
-        """eta = (x, y, psi), earth frame [m, m, rad] (joints x, y, yaw)."""
-        return self.data.qpos[self._qpos]
-
-    def heading(self) -> float:
-        """psi [rad]."""
-        return float(self.data.qpos[self._qpos[2]])
-
-    def bounded_pose(self) -> np.ndarray:
-        """(x, y, sin psi, cos psi)."""
-        x, y, psi = self.pose()
-        return np.array([x, y, math.sin(psi), math.cos(psi)])
-
-    def body_velocity(self) -> np.ndarray:
-        """nu = R(psi)^T qvel = (u, v, r), body frame [m/s, m/s, rad/s] (Eq. 1)."""
-        return R_matrix(self.heading()).T @ self.data.qvel[self._dof]
-
-    def set_state(self, eta, nu) -> None:
-        """Pose ``eta`` (earth frame) and body velocity ``nu``: qvel = R(psi) nu."""
-        self.data.qpos[self._qpos] = eta
-        self.data.qvel[self._dof] = R_matrix(eta[2]) @ np.asarray(nu, dtype=float)
+def _planar_pose(vehicle, x: float, y: float, psi: float) -> np.ndarray:
+    """The pose of ``vehicle`` at (x, y, psi), in the plane and level."""
+    eta = np.zeros(vehicle.dof)
+    eta[list(vehicle.planar_slots)] = (x, y, psi)
+    return eta
 
 
 class Track(AUVTask):
     """Follow ``reference`` on (x, y), starting on it at t = 0, at rest, with a heading
-    drawn uniformly in [-pi, pi) (psi is free)."""
+    drawn uniformly in [-pi, pi) (psi is free), in the plane and level."""
 
-    def __init__(self, reference, random=None, limits=None):
+    def __init__(self, reference, random=None, limits=None, vehicle=PLANAR):
         self.reference = reference
-        super().__init__(random=random, limits=limits)
+        super().__init__(random=random, limits=limits, vehicle=vehicle)
 
     def initialize_episode(self, physics):
         x0, y0, _ = self.reference(0.0)[0]
-        self.start(physics, np.array([x0, y0, self.random.uniform(-math.pi, math.pi)]))
+        self.start(physics, _planar_pose(self.vehicle, x0, y0,
+                                         self.random.uniform(-math.pi, math.pi)))
 
     def get_observation(self, physics):
         """pose (x, y, sin psi, cos psi), velocity nu, reference (x_d, y_d) and its
@@ -199,12 +161,12 @@ class TrackDisturbed(Track):
 
     BLOCK = 4096  # control steps of E held at a time
 
-    def __init__(self, reference, noise_std=0.1, random=None, limits=None):
+    def __init__(self, reference, noise_std=0.1, random=None, limits=None, vehicle=PLANAR):
         self.noise_std = check_positive("noise_std", noise_std, allow_zero=True)
         self.seed = None
         self._k = 0
         self._restart()
-        super().__init__(reference, random=random, limits=limits)
+        super().__init__(reference, random=random, limits=limits, vehicle=vehicle)
 
     def _restart(self) -> None:
         self._rng, self._block, self._E = None, -1, np.zeros((0, 3))
@@ -243,12 +205,12 @@ class StationKeep(AUVTask):
     and +-heading_offset [rad] in psi."""
 
     def __init__(self, random=None, limits=None, target_range=5.0, offset_range=1.0,
-                 heading_offset=math.pi / 4):
+                 heading_offset=math.pi / 4, vehicle=PLANAR):
         self.target_range = check_positive("target_range", target_range, allow_zero=True)
         self.offset_range = check_positive("offset_range", offset_range, allow_zero=True)
         self.heading_offset = check_positive("heading_offset", heading_offset, allow_zero=True)
         self.reference = HoldReference()  # until the first episode draws a target
-        super().__init__(random=random, limits=limits)
+        super().__init__(random=random, limits=limits, vehicle=vehicle)
 
     def initialize_episode(self, physics):
         rng = self.random
@@ -256,7 +218,7 @@ class StationKeep(AUVTask):
         self.reference = HoldReference(float(x), float(y), float(rng.uniform(-math.pi, math.pi)))
         offset = np.append(rng.uniform(-self.offset_range, self.offset_range, 2),
                            rng.uniform(-self.heading_offset, self.heading_offset))
-        self.start(physics, self.reference.pose() + offset)
+        self.start(physics, _planar_pose(self.vehicle, *(self.reference.pose() + offset)))
 
     def heading_error(self, physics) -> float:
         """psi_d - psi wrapped to [-pi, pi) [rad]."""
@@ -278,3 +240,45 @@ class StationKeep(AUVTask):
         """Position reward times (1 + heading reward) / 2."""
         position = REWARD.position(float(np.hypot(*self.error(physics))))
         return position * (1.0 + REWARD.heading(self.heading_error(physics))) / 2.0
+
+
+class DepthTrack(Track):
+    """Follow ``reference`` on (x, y) while holding z = 0 and level attitude, on a
+    vehicle that moves out of the plane (the free one). The start is on the path at
+    t = 0, at rest, with psi uniform in [-pi, pi), z uniform in +-``depth_offset`` [m]
+    and phi, theta uniform in +-``tilt_offset`` [rad]."""
+
+    def __init__(self, reference, random=None, limits=None, depth_offset=0.5,
+                 tilt_offset=0.1, vehicle="free"):
+        vehicle = vehicle_of(vehicle)
+        if not {2, 3, 4} <= set(vehicle.slots):
+            raise ConfigError("vehicle", vehicle.name, "a vehicle that moves in depth, roll "
+                              "and pitch (depth_track holds them)")
+        self.depth_offset = check_positive("depth_offset", depth_offset, allow_zero=True)
+        self.tilt_offset = check_positive("tilt_offset", tilt_offset, allow_zero=True)
+        super().__init__(reference, random=random, limits=limits, vehicle=vehicle)
+
+    def initialize_episode(self, physics):
+        x0, y0, _ = self.reference(0.0)[0]
+        rng = self.random
+        psi = rng.uniform(-math.pi, math.pi)
+        z = rng.uniform(-self.depth_offset, self.depth_offset)
+        phi, theta = rng.uniform(-self.tilt_offset, self.tilt_offset, 2)
+        eta = _planar_pose(self.vehicle, x0, y0, psi)
+        eta[[self.vehicle.slots.index(s) for s in (2, 3, 4)]] = (z, phi, theta)
+        self.start(physics, eta)
+
+    def get_observation(self, physics):
+        """pose (x, y, sin psi, cos psi, z, sin phi, cos phi, sin theta, cos theta),
+        velocity nu (6), reference (x_d, y_d) and its derivative, tracking error e_xy
+        (earth frame), depth (z)."""
+        obs = self.tracking_observation(physics)
+        obs["depth"] = np.array([physics.depth()])
+        return obs
+
+    def get_reward(self, physics):
+        """Position reward times (1 + depth reward) / 2 times (1 + tilt reward) / 2."""
+        position = REWARD.position(float(np.hypot(*self.error(physics))))
+        depth = REWARD.depth(physics.depth())
+        tilt = REWARD.tilt(physics.tilt())
+        return position * (1.0 + depth) / 2.0 * (1.0 + tilt) / 2.0

@@ -1,6 +1,7 @@
 """Pieces the AUV domain shares: reward shape, a fixed reference, the physics and task
-bases of the planar and the 6-DOF vehicle, and the environment (:class:`AUVEnvironment`;
-the actions: :mod:`.actions`; the keywords each task takes: :mod:`.options`).
+bases, and the environment (:class:`AUVEnvironment`; the physics of each vehicle:
+:mod:`.physics`; the actions: :mod:`.actions`; the keywords each task takes:
+:mod:`.options`).
 
 Every number is a named field with its unit. Timing belongs to the environment: the
 control step must be a whole number of physics steps, an episode a whole number of
@@ -39,8 +40,9 @@ from auv_mujoco.mujoco import PassiveForces, VehicleIds, capi
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
 from auv_mujoco.mujoco.vehicle6 import Vehicle6Ids
 from auv_mujoco.reference import Reference
-from auv_mujoco.suite.actions import ThrustLimits, check_action, thrust_limits
+from auv_mujoco.suite.actions import check_action, thrust_limits
 from auv_mujoco.suite.options import CONTROL_TIMESTEP, PHYSICS_TIMESTEP, episode_steps
+from auv_mujoco.vehicles import PLANAR, Vehicle
 
 __all__ = [
     "AUVEnvironment",
@@ -118,10 +120,11 @@ class HoldReference(Reference):
 class Table1Terms:
     """What the table1 passive callback needs: the vehicle's ids in the compiled model
     and the applied-term coefficients (laid out as ``hydrodynamics.COEF_NAMES`` for the
-    planar vehicle, ``hydro6.COEF6_NAMES`` for the 6-DOF one)."""
+    planar vehicle, ``hydro6.COEF6_NAMES`` for the free one), and which ``vehicle``."""
 
     ids: VehicleIds | Vehicle6Ids
     coefficients: np.ndarray
+    vehicle: Vehicle = PLANAR
 
 
 _TARGET = "target"  # mocap body of the scenes (models/world.xml) marking the reference
@@ -132,8 +135,8 @@ class PassivePhysics(mujoco.Physics):
     applied terms (:class:`~auv_mujoco.mujoco.PassiveForces`), as the engine steps them.
 
     The callback is installed around each ``step``/``forward`` and the previous
-    ``mjcb_passive`` restored after. A vehicle's subclass builds the model the way its
-    engine does and calls :meth:`from_terms`; it binds its state addresses in
+    ``mjcb_passive`` restored after. A subclass builds the model the way the vehicle's
+    engine does and calls :meth:`from_terms`; it binds the vehicle's state addresses in
     :meth:`_bind` and names where the held disturbance lies (``disturbance_slice``).
     """
 
@@ -155,9 +158,9 @@ class PassivePhysics(mujoco.Physics):
         self._actuators = list(terms.ids.actuators)
         target = mj.mj_name2id(self.model.ptr, mj.mjtObj.mjOBJ_BODY, _TARGET)
         self._mocap = int(self.model.body_mocapid[target]) if target >= 0 else -1
-        self._bind(terms.ids)
+        self._bind(terms)
 
-    def _bind(self, ids) -> None:
+    def _bind(self, terms: Table1Terms) -> None:
         raise NotImplementedError
 
     def copy(self, share_model=False):
@@ -231,16 +234,19 @@ class PassivePhysics(mujoco.Physics):
 class AUVTask(base.Task):
     """Shared by the AUV tasks: the normalised action, the marker, the episode start.
 
-    ``limits``: the limits an action of +-1 commands, a ``limits_type``
-    (:class:`ThrustLimits` for the planar vehicle, default :data:`THRUST_LIMITS`) or
-    one value per actuator.
+    ``vehicle``: the task's vehicle (a :class:`~auv_mujoco.vehicles.Vehicle` or its
+    name); ``limits``: the limits an action of +-1 commands, of the vehicle's type
+    (:data:`~.actions.LIMITS`: :class:`ThrustLimits` for the planar vehicle, default
+    :data:`THRUST_LIMITS`) or one value per actuator.
     """
 
     reference = None
-    limits_type = ThrustLimits
 
-    def __init__(self, random=None, limits=None):
-        self.limits = thrust_limits(limits, self.limits_type)
+    def __init__(self, random=None, limits=None, vehicle: Vehicle | str = PLANAR):
+        from auv_mujoco.vehicles import vehicle_of
+
+        self.vehicle = vehicle_of(vehicle)
+        self.limits = thrust_limits(limits, self.vehicle)
         super().__init__(random=random)
 
     def action_spec(self, physics):
@@ -259,7 +265,7 @@ class AUVTask(base.Task):
         physics.move_target(self.reference(physics.time())[0])
 
     def start(self, physics, eta0) -> None:
-        """Begin at pose ``eta0`` at rest, no disturbance held."""
+        """Begin at pose ``eta0`` (of the vehicle's slots) at rest, no disturbance held."""
         physics.set_state(eta0, np.zeros(len(eta0)))
         physics.set_disturbance(np.zeros(3))
         super().initialize_episode(physics)

@@ -19,7 +19,7 @@ import numpy as np
 
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.scenario import MAX_STEPS, _check_whole_steps
-from auv_mujoco.suite.actions import ThrustLimits, ThrustLimits6
+from auv_mujoco.suite.actions import LIMITS, limits_of
 from auv_mujoco.validation import (
     check_int,
     check_positive,
@@ -27,12 +27,12 @@ from auv_mujoco.validation import (
     check_vector,
     closest_name,
 )
-from auv_mujoco.vehicles import FREE
+from auv_mujoco.vehicles import FREE, PLANAR
 
 __all__ = ["CONTROL_TIMESTEP", "ELSEWHERE", "ENVIRONMENT_OPTIONS", "MAX_SEED", "MAX_SUB_STEPS",
            "MAX_THRUST_LIMIT", "PHYSICS_TIMESTEP", "SIX_DOF_GAINS", "SIX_DOF_TASKS",
-           "TASK_OPTIONS", "check_environment_kwargs", "check_mapping", "check_task_kwargs",
-           "control_steps", "episode_steps"]
+           "TASK_OPTIONS", "TASK_VEHICLES", "check_environment_kwargs", "check_mapping",
+           "check_task_kwargs", "control_steps", "episode_steps"]
 
 PHYSICS_TIMESTEP = 0.001  # [s] models/auv.xml and models/auv6.xml (checked when built)
 CONTROL_TIMESTEP = 0.01  # [s] default: 10 physics steps
@@ -55,7 +55,16 @@ TASK_OPTIONS: dict[str, tuple[str, ...]] = {
     "station_keep": _COMMON,
     "depth_track": (*_COMMON, "depth_offset", "tilt_offset"),
 }
-SIX_DOF_TASKS = ("depth_track",)
+# Per task, the vehicle it runs (a name of auv_mujoco.vehicles.VEHICLES): its model,
+# motors, thrust limits' type and state.
+TASK_VEHICLES: dict[str, str] = {
+    "track_lissajous": PLANAR.name,
+    "track_noise": PLANAR.name,
+    "track_circle": PLANAR.name,
+    "station_keep": PLANAR.name,
+    "depth_track": FREE.name,
+}
+SIX_DOF_TASKS = tuple(t for t, v in TASK_VEHICLES.items() if v == FREE.name)
 # ControllerGains fields that act on a 6-DOF task only (the depth and attitude regulator):
 # the free vehicle's own gains.
 SIX_DOF_GAINS = FREE.gains
@@ -177,7 +186,7 @@ def _thrust_limits(kind):
     def check(value):
         if value is None or isinstance(value, kind):
             return value
-        if isinstance(value, (ThrustLimits, ThrustLimits6)):
+        if isinstance(value, tuple(LIMITS.values())):
             raise ConfigError("thrust_limits", value, f"a {kind.__name__} or "
                               f"{len(kind().names)} positive numbers ({', '.join(kind().names)})")
         limits = check_vector("thrust_limits", value, len(kind().names), positive=True,
@@ -231,7 +240,7 @@ def check_task_kwargs(task: str, task_kwargs, n_sub_steps: int,
     if kwargs.get("time_limit") is None:
         kwargs["time_limit"] = math.ceil(default_time_limit / h - 1e-9) * h
     episode_steps(kwargs["time_limit"], h)
-    kind = ThrustLimits6 if task in SIX_DOF_TASKS else ThrustLimits
+    kind = limits_of(TASK_VEHICLES[task])
     if "thrust_limits" in kwargs:
         kwargs["thrust_limits"] = _thrust_limits(kind)(kwargs["thrust_limits"])
     for key, check in _CHECKS.items():

@@ -6,11 +6,12 @@ memory (Eqs. 30-31): a policy must be called exactly once per control step, in t
 order, as the viewer and ``run_episode`` do; it resets the controller at each episode's
 FIRST time step and takes that episode's reference from the task.
 
-On a 6-DOF task (``depth_track``) the planar law drives (X, Y, N) from (x, y, psi) and
+On the free vehicle's task (``depth_track``) the planar law drives (X, Y, N) from (x, y, psi) and
 (u, v, r), and the depth and attitude regulator
 :func:`auv_mujoco.laws.control.attitude_tau`, with the planar law's gains
 (``ControllerGains.attitude``, ``depth_kp``...), drives (Z, K, M)
-(:class:`~auv_mujoco.controllers.six_dof.SixDof`, as ``simulate(..., dof=6)``).
+(:class:`~auv_mujoco.controllers.six_dof.SixDof`, as ``simulate(..., dof=6)``: the
+vehicle's entry of :data:`WRAPPERS`).
 """
 
 from __future__ import annotations
@@ -24,10 +25,15 @@ from auv_mujoco.controllers.six_dof import SixDof
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.suite.common import HoldReference
+from auv_mujoco.suite.physics import pose_layout
+from auv_mujoco.vehicles import FREE, VEHICLES, Vehicle, vehicle_of
 
-__all__ = ["ControllerPolicy", "run_episode"]
+__all__ = ["WRAPPERS", "ControllerPolicy", "run_episode"]
 
 _TIME_TOLERANCE = 1e-9  # [s] allowed mismatch between controller and control step
+# Vehicle name -> how a planar law drives it: the free vehicle's depth and attitude
+# regulator around the law (the planar vehicle: the law itself).
+WRAPPERS = {FREE.name: SixDof}
 
 
 class ControllerPolicy:
@@ -37,9 +43,9 @@ class ControllerPolicy:
     The k-th call of an episode evaluates ``tau = controller(k h, eta, nu)`` with ``h``
     the environment's control timestep, ``eta = (x, y, atan2(sin psi, cos psi))`` and
     ``nu`` from the observation, and returns ``clip(tau / task.limits, -1, 1)``.
-    A built controller's ``dt`` must equal ``h``. On a 6-DOF task the controller is
-    wrapped in :class:`SixDof` (``eta``, ``nu`` and ``tau`` of six values, the angles
-    from their sines and cosines).
+    A built controller's ``dt`` must equal ``h``. On the free vehicle the controller is
+    wrapped in :class:`SixDof` (:data:`WRAPPERS`; ``eta``, ``nu`` and ``tau`` of six
+    values, the angles from their sines and cosines).
     """
 
     def __init__(self, env, controller: str | Controller = "hybrid", *,
@@ -48,6 +54,7 @@ class ControllerPolicy:
         if unknown:
             _refuse_keyword(*next(iter(unknown.items())))
         self.task = env.task
+        self.vehicle = vehicle_of(env.task)
         self.dt = env.control_timestep()
         if params is not None and not isinstance(params, AUVParams):
             raise ConfigError("params", params, "None or an AUVParams")
@@ -62,7 +69,7 @@ class ControllerPolicy:
                               "None with a built Controller (it has its own; pass a "
                               "registered controller name to use these)")
         if gains is not None and isinstance(controller, str):
-            _check_gains(controller, gains, len(self.task.limits.names))
+            _check_gains(controller, gains, self.vehicle)
         if params is not None and isinstance(controller, str):
             _check_params(controller, params)
         if isinstance(controller, str):
@@ -74,8 +81,9 @@ class ControllerPolicy:
             raise ConfigError("controller.dt", controller.dt,
                               f"the environment's control timestep {self.dt:g} s")
         self._scale = 1.0 / self.task.limits.as_array()
-        if len(self._scale) == 6 and not isinstance(controller, SixDof):
-            controller = SixDof(controller)
+        wrapper = WRAPPERS.get(self.vehicle.name)
+        if wrapper is not None and not isinstance(controller, wrapper):
+            controller = wrapper(controller)
         self.controller = controller
         self._k = 0
         self.last_tau = np.zeros(len(self._scale))
@@ -86,30 +94,39 @@ class ControllerPolicy:
             planar.reference = self.task.reference
             self.controller.reset()
             self._k = 0
-        eta, nu = self.state(time_step.observation)
+        eta, nu = self.state(time_step.observation, self.vehicle)
         self.last_tau = self.controller(self._k * self.dt, eta, nu)
         self._k += 1
         return np.clip(self.last_tau * self._scale, -1.0, 1.0)
 
     @staticmethod
-    def state(observation) -> tuple[np.ndarray, np.ndarray]:
-        """(eta, nu) from an observation dict with ``pose`` and ``velocity``: planar
-        ``pose`` (x, y, sin psi, cos psi), or 6-DOF (the same, then z and the sines and
-        cosines of phi and theta), giving eta = (x, y, psi) or (x, y, z, phi, theta, psi)."""
+    def state(observation, vehicle: Vehicle | str | None = None
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """(eta, nu) of ``vehicle`` (default: the vehicle whose bounded pose is as long)
+        from an observation dict with ``pose`` and ``velocity``: planar ``pose`` (x, y,
+        sin psi, cos psi), or free (the same, then z and the sines and cosines of phi and
+        theta), giving eta = (x, y, psi) or (x, y, z, phi, theta, psi)
+        (:func:`~auv_mujoco.suite.physics.pose_layout`)."""
         try:
             pose = np.array(observation["pose"], dtype=float)
             nu = np.array(observation["velocity"], dtype=float)
-            if pose.shape not in ((4,), (9,)):
+            layouts = ({len(pose_layout(v)): v for v in VEHICLES.values()} if vehicle is None
+                       else {len(pose_layout(vehicle_of(vehicle))): vehicle_of(vehicle)})
+            if pose.ndim != 1 or len(pose) not in layouts:
                 raise ValueError
         except (KeyError, TypeError, IndexError, ValueError):
             raise ConfigError("observation", type(observation).__name__,
                               "a dict with 'pose' and 'velocity' "
                               "(environment_kwargs flat_observation=False)") from None
-        psi = math.atan2(pose[2], pose[3])
-        if len(pose) == 4:
-            return np.array([pose[0], pose[1], psi]), nu
-        return np.array([pose[0], pose[1], pose[4], math.atan2(pose[5], pose[6]),
-                         math.atan2(pose[7], pose[8]), psi]), nu
+        vehicle = layouts[len(pose)]
+        eta = np.zeros(vehicle.dof)
+        layout = pose_layout(vehicle)
+        for k, (i, kind) in enumerate(layout):
+            if kind == "value":
+                eta[i] = pose[k]
+            elif kind == "sin":
+                eta[i] = math.atan2(pose[k], pose[k + 1])
+        return eta, nu
 
 
 _KEYWORDS = ("controller", "params", "gains")
@@ -161,19 +178,18 @@ def _same(a, b) -> bool:
         return a == b
 
 
-def _check_gains(controller: str, gains: ControllerGains, dof: int) -> None:
+def _check_gains(controller: str, gains: ControllerGains, vehicle: Vehicle) -> None:
     """Gains that would have no effect on this controller and task's vehicle are
     refused (the option table, :mod:`auv_mujoco.vehicles.options`): a planar task has
     no depth or attitude to regulate; the FSMC reads no K1..K3."""
     from auv_mujoco.controllers import CONTROLLERS
-    from auv_mujoco.vehicles import vehicle_of_dof
     from auv_mujoco.vehicles.options import inactive_options
 
     CONTROLLERS.lookup(controller)  # an unknown name: its own error first
     default = ControllerGains()
     given = {name: getattr(gains, name) for name in ControllerGains.field_names()
              if getattr(gains, name) != getattr(default, name)}
-    found = inactive_options(vehicle=vehicle_of_dof(dof), engine="mujoco",
+    found = inactive_options(vehicle=vehicle, engine="mujoco",
                              controller=controller, gains=gains, gain_overrides=given)
     if found:
         raise ConfigError(f"gains.{found[0].field}", found[0].value,
