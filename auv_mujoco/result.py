@@ -6,13 +6,15 @@ or 6-DOF (``eta = (x, y, z, phi, theta, psi)``, ``nu = (u, v, w, p, q, r)``,
 both. :attr:`Result.dof` is the width of ``eta``, :attr:`Result.vehicle` the vehicle of
 that width (:mod:`auv_mujoco.vehicles`); ``planar_eta()``, ``planar_nu()`` and
 ``planar_tau()`` are the (x, y, psi), (u, v, r) and (X, Y, N) columns, the vehicle's
-``planar_slots`` (the arrays themselves for the planar vehicle), on which the error and every planar metric are computed.
+``planar_slots`` (the arrays themselves for the planar vehicle), on which the error and
+every planar metric are computed.
 
 A saved run is a directory (:meth:`Result.save`, :meth:`Result.load`): ``metrics.json``,
 ``metadata.json`` and the trajectory, one row per sample with the columns
-:data:`COLUMNS` ``[dof]`` (:func:`columns_of` its vehicle; planar: :data:`CSV_COLUMNS`), in one of :data:`FORMATS`
-(``trajectory.parquet``, ``trajectory.csv`` or none), written as a unit and checked as a
-unit when read: :mod:`auv_mujoco.result_files` describes the files and their checks.
+:data:`COLUMNS` ``[dof]`` (:func:`columns_of` its vehicle; planar: :data:`CSV_COLUMNS`),
+in one of :data:`FORMATS` (``trajectory.parquet``, ``trajectory.csv`` or none), written
+as a unit and checked as a unit when read: :mod:`auv_mujoco.result_files` describes the
+files and their checks.
 """
 
 from __future__ import annotations

@@ -51,11 +51,12 @@ def six_dof_attitude(study: Study) -> Figure | None:
         return None
     fig, axes = new_figure(3, len(runs), width=5.0 * len(runs) + 1.0, sharex=True)
     rows = (("z [m]", 2, 1.0), ("roll phi [deg]", 3, 180 / np.pi),
-            ("pitch theta [deg]", 4, 180 / np.pi))
+            ("pitch theta [deg]", 4, 180 / np.pi))  # (label, slot of Fossen's eta, scale)
     for j, (controller, _, cases) in enumerate(runs):
-        for i, (name, col, scale) in enumerate(rows):
+        for i, (name, slot, scale) in enumerate(rows):
             ax = axes[i, j]
             for case, r in cases:
+                col = r.vehicle.slots.index(slot)
                 ax.plot(*envelope(r.t, scale * r.eta[:, col]), color=CASE_COLORS[case.role],
                         lw=1.0, label=case.name)
             ax.set_ylabel(name)
@@ -82,7 +83,7 @@ def six_dof_errors(study: Study) -> Figure | None:
         series = ([("planar", "paper", planar)] + [r for r in refs if r[2] is not None]
                   + [(c.name, c.role, r) for c, r in cases])
         for name, role, r in series:
-            e = r.eta_d[:, :2] - r.eta[:, :2]
+            e = r.eta_d[:, :2] - r.planar_eta()[:, :2]
             color, ls = CASE_COLORS[role], ("-" if role.startswith("6dof") else "--")
             axes[0, j].semilogy(*envelope(r.t, np.maximum(np.hypot(*e.T), LOG_FLOOR)),
                                 color=color, ls=ls, lw=1.0, label=name)

@@ -25,6 +25,7 @@ from auv_mujoco.render.settings import (
 )
 from auv_mujoco.result import FORMATS
 from auv_mujoco.run.plan import NOISE_CONTROLLERS
+from auv_mujoco.vehicles import FREE, PLANAR, VEHICLES, Vehicle, vehicle_of_dof
 
 __all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "check_conflicts",
            "render_settings"]
@@ -183,6 +184,12 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def studied_vehicles(dof: int | None) -> tuple[Vehicle, ...]:
+    """The vehicles whose study a job of ``--dof`` runs: that vehicle's alone (3: the
+    planar study, 6: the free vehicle's), or every one (None)."""
+    return tuple(VEHICLES.values()) if dof is None else (vehicle_of_dof(dof),)
+
+
 def check_conflicts(args: argparse.Namespace) -> None:
     """An AUVError (one line naming both options) for options that contradict each
     other: one would be silently ignored, or would add runs the other excludes."""
@@ -201,14 +208,20 @@ def check_conflicts(args: argparse.Namespace) -> None:
         raise AUVError("--overwrite needs --out (a new default directory has no earlier "
                        "results to replace)")
     # --no-sat and --noise-run 0 only ask not to run something: always satisfied.
-    if args.noise_run and (args.dof == 6 or not set(args.controller) & set(NOISE_CONTROLLERS)):
+    # The noise and fluid runs belong to the planar vehicle's study, --six-dof-controller
+    # to the free vehicle's: each conflicts with a --dof whose vehicle is another.
+    studied = studied_vehicles(args.dof)
+    if args.noise_run and (PLANAR not in studied
+                           or not set(args.controller) & set(NOISE_CONTROLLERS)):
         raise AUVError("--noise-run has no effect here: the noise run is the planar study's "
-                       "FSMC and hybrid (--dof 6, or neither in --controller, has none)")
-    if args.dof == 3 and args.six_dof_controller is not None:
-        raise AUVError("--six-dof-controller conflicts with --dof 3 (which runs no 6-DOF "
-                       "study)")
-    if args.dof == 6 and args.fluid is not None:
-        raise AUVError("--fluid conflicts with --dof 6 (which runs no planar fluid run)")
+                       f"FSMC and hybrid (--dof {FREE.dof}, or neither in --controller, has "
+                       "none)")
+    if FREE not in studied and args.six_dof_controller is not None:
+        raise AUVError(f"--six-dof-controller conflicts with --dof {args.dof} (which runs no "
+                       "6-DOF study)")
+    if PLANAR not in studied and args.fluid is not None:
+        raise AUVError(f"--fluid conflicts with --dof {args.dof} (which runs no planar fluid "
+                       "run)")
     if args.fluid and "mujoco" not in args.engine:
         raise AUVError(f"--fluid {','.join(args.fluid)} conflicts with --engine "
                        f"{','.join(args.engine)}: the fluid runs are on MuJoCo (add mujoco "

@@ -33,7 +33,7 @@ from auv_mujoco.render import (
     select_backend,
 )
 from auv_mujoco.report import AuditThresholds, audit, write_report
-from auv_mujoco.run.cli import OPTION_OF_FIELD, render_settings
+from auv_mujoco.run.cli import OPTION_OF_FIELD, render_settings, studied_vehicles
 from auv_mujoco.run.execute import run_specs
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.run.summary import summary_lines
@@ -41,6 +41,7 @@ from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS, case_of_role, in_six_dof_study
 from auv_mujoco.study import RunSpec, Study, check_study_options
+from auv_mujoco.vehicles import PLANAR
 
 __all__ = ["Job", "config_error_line", "prepare", "run_job"]
 
@@ -71,7 +72,7 @@ def _six_dof_controllers(args) -> tuple[str, ...]:
     when ``--engine`` has MuJoCo (a job narrowed to other runs stays as narrow)."""
     if args.six_dof_controller is not None:
         return tuple(args.six_dof_controller)
-    if args.dof == 6:
+    if PLANAR not in studied_vehicles(args.dof):  # the free vehicle's study alone
         return SIX_DOF_CONTROLLERS
     if "mujoco" not in args.engine:
         return ()
@@ -126,7 +127,8 @@ def prepare(args: argparse.Namespace) -> Job:
     videos = None
     if render is not None:
         # The side-by-side FSMC | hybrid video has two panes, every other video one.
-        panes = 2 if {"fsmc", "hybrid"} <= set(args.controller) and args.dof != 6 else 1
+        panes = 2 if {"fsmc", "hybrid"} <= set(args.controller) \
+            and PLANAR in studied_vehicles(args.dof) else 1
         t_end = scenario.n_steps * scenario.dt
         check_video(render, t_end, panes=panes)
         check_mujoco_gl()  # ConfigError naming MUJOCO_GL if MuJoCo refuses its value
@@ -209,8 +211,8 @@ def _video_plan(job: Job, study: Study) -> list[tuple[list, list[str], Path, str
 
 
 def _planar_video_plan(job: Job, study: Study, engine: str, stem: str) -> list:
-    if job.dof == 6:
-        return []  # the 6-DOF study alone: its planar runs are references, not filmed
+    if PLANAR not in studied_vehicles(job.dof):
+        return []  # the free vehicle's study alone: its planar runs are references, not filmed
     plan = []
     pair = [(c, study.get("paper", engine, c)) for c in ("fsmc", "hybrid")]
     if all(r is not None for _, r in pair):

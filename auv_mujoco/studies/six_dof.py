@@ -20,6 +20,8 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
+from auv_mujoco.vehicles import FREE
+
 __all__ = ["Adequacy", "AdequacyThresholds", "CASES", "Case", "REFERENCES", "SIX_DOF_CONTROLLERS",
            "adequacy", "case_of_role", "in_six_dof_study", "measure", "six_dof_rows",
            "tracking_change"]
@@ -41,8 +43,9 @@ class Case:
     reference_options: tuple[tuple[str, object], ...] = ()
 
     def spec_options(self) -> tuple[tuple[str, object], ...]:
-        """The RunSpec options of this case (``dof=6`` plus the case's own)."""
-        return (("dof", 6), *self.options)
+        """The RunSpec options of this case (the free vehicle, ``dof=6``, plus the case's
+        own)."""
+        return (("dof", FREE.dof), *self.options)
 
 
 CURRENT_CASE = (("speed", 0.2), ("direction", math.pi / 4), ("std", 0.05),
