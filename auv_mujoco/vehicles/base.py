@@ -43,7 +43,8 @@ class Vehicle:
     ``family``: its dynamics family, the one key the physics layers select by: the plant
     law (``"planar"``: Eq. 2, :mod:`auv_mujoco.laws.planar`; ``"free"``: Fossen's 6-DOF
     body with quaternion attitude, :mod:`auv_mujoco.laws.free`), the kind of MJCF joints
-    it moves on (planar: slides ``x``, ``y`` and hinge ``yaw``; free: one free joint)
+    it moves on (planar: one slide or hinge per slot, qpos = eta; free: one free joint,
+    the position then the unit quaternion (w, x, y, z) of the ZYX Euler angles)
     and the compiled kernels that step it.
     """
 
