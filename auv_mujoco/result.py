@@ -25,33 +25,20 @@ from pathlib import Path
 
 import numpy as np
 
+from auv_mujoco import result_files
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.metrics import compute_metrics, out_of_plane_excursions
-from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle
+from auv_mujoco.result_files import (
+    BY_WIDTH,
+    COLUMNS,
+    CSV_COLUMNS,
+    DOFS,
+    FORMATS,
+    columns_of,
+)
+from auv_mujoco.vehicles import Vehicle
 
 __all__ = ["BY_WIDTH", "COLUMNS", "CSV_COLUMNS", "DOFS", "FORMATS", "Result", "columns_of"]
-
-ETA_D_NAMES = ("x_d", "y_d", "psi_d")
-
-
-def columns_of(vehicle: Vehicle) -> tuple[str, ...]:
-    """The trajectory columns of a run of ``vehicle``: ``t``, its ``eta``, its ``nu``,
-    ``x_d y_d psi_d``, then ``tau_`` and each of its ``tau`` names."""
-    return ("t", *vehicle.eta_names, *vehicle.nu_names, *ETA_D_NAMES,
-            *(f"tau_{n}" for n in vehicle.tau_names))
-
-
-# A run's width (its vehicle's dof, the ``dof`` a saved trajectory records) -> its vehicle.
-BY_WIDTH = {v.dof: v for v in VEHICLES.values()}
-DOFS = tuple(BY_WIDTH)
-ETA_NAMES = {dof: v.eta_names for dof, v in BY_WIDTH.items()}
-NU_NAMES = {dof: v.nu_names for dof, v in BY_WIDTH.items()}
-TAU_NAMES = {dof: v.tau_names for dof, v in BY_WIDTH.items()}
-COLUMNS = {dof: columns_of(v) for dof, v in BY_WIDTH.items()}
-CSV_COLUMNS = columns_of(PLANAR)
-FORMATS = ("parquet", "csv", "none")
-TRAJECTORY_FILES = {"parquet": "trajectory.parquet", "csv": "trajectory.csv"}
-
 
 @dataclasses.dataclass
 class Result:
@@ -132,8 +119,6 @@ class Result:
         saved there before (see :mod:`auv_mujoco.result_files`); returns the
         directory. Bad metadata, non-finite arrays or a directory holding other things
         raise :class:`ConfigError` before anything is written."""
-        from auv_mujoco import result_files
-
         return result_files.save(self, directory, t_from=t_from, format=format, extra=extra)
 
     @classmethod
@@ -141,9 +126,7 @@ class Result:
         """Read a run saved by :meth:`save` (Parquet or CSV trajectory, 3 or 6 DOF), every
         file checked against the record in its ``metadata.json``; one
         :class:`ConfigError` naming the file and what failed otherwise."""
-        from auv_mujoco import result_files
-
-        return result_files.load(directory)
+        return result_files.load(directory, cls)
 
 
 def _check_shapes(r: Result) -> None:

@@ -2,10 +2,10 @@
 
 :meth:`Result.save <auv_mujoco.result.Result.save>` writes a directory holding
 ``metrics.json``, ``metadata.json`` and the trajectory, one row per sample with the
-columns :data:`~auv_mujoco.result.COLUMNS` ``[dof]``, those of the vehicle that moves
-``dof`` degrees of freedom (:func:`~auv_mujoco.result.columns_of`; 3-DOF: ``t x y psi u v r x_d y_d
+columns :data:`COLUMNS` ``[dof]``, those of the vehicle that moves
+``dof`` degrees of freedom (:func:`columns_of`; 3-DOF: ``t x y psi u v r x_d y_d
 psi_d tau_X tau_Y tau_N``; 6-DOF: ``t x y z phi theta psi u v w p q r x_d y_d psi_d
-tau_X tau_Y tau_Z tau_K tau_M tau_N``), in one of :data:`~auv_mujoco.result.FORMATS`:
+tau_X tau_Y tau_Z tau_K tau_M tau_N``), in one of :data:`FORMATS`:
 
 - ``"parquet"`` (the default): ``trajectory.parquet``, Apache Parquet as written by
   pyarrow (float64 columns, byte-stream-split encoding, zstd level 19, one row group, a
@@ -94,16 +94,32 @@ import numpy as np
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import atomic_directory, json_text, naming
 from auv_mujoco.jsonvalues import check_json, finite_float, refuse_constant
-from auv_mujoco.result import (
-    BY_WIDTH,
-    COLUMNS,
-    DOFS,
-    ETA_D_NAMES,
-    FORMATS,
-    TRAJECTORY_FILES,
-)
+from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle
 
-__all__ = ["RECORD_KEY", "VERSION", "load", "save"]
+__all__ = ["BY_WIDTH", "COLUMNS", "CSV_COLUMNS", "DOFS", "ETA_D_NAMES", "FORMATS", "RECORD_KEY",
+           "TRAJECTORY_FILES", "VERSION", "columns_of", "load", "save"]
+
+ETA_D_NAMES = ("x_d", "y_d", "psi_d")
+
+
+def columns_of(vehicle: Vehicle) -> tuple[str, ...]:
+    """The trajectory columns of a run of ``vehicle``: ``t``, its ``eta``, its ``nu``,
+    ``x_d y_d psi_d``, then ``tau_`` and each of its ``tau`` names."""
+    return ("t", *vehicle.eta_names, *vehicle.nu_names, *ETA_D_NAMES,
+            *(f"tau_{n}" for n in vehicle.tau_names))
+
+
+# A run's width (its vehicle's dof, the ``dof`` a saved trajectory records) -> its vehicle.
+BY_WIDTH = {v.dof: v for v in VEHICLES.values()}
+DOFS = tuple(BY_WIDTH)
+ETA_NAMES = {dof: v.eta_names for dof, v in BY_WIDTH.items()}
+NU_NAMES = {dof: v.nu_names for dof, v in BY_WIDTH.items()}
+TAU_NAMES = {dof: v.tau_names for dof, v in BY_WIDTH.items()}
+COLUMNS = {dof: columns_of(v) for dof, v in BY_WIDTH.items()}
+CSV_COLUMNS = columns_of(PLANAR)
+FORMATS = ("parquet", "csv", "none")
+TRAJECTORY_FILES = {"parquet": "trajectory.parquet", "csv": "trajectory.csv"}
+
 
 RECORD_KEY = "saved_run"
 VERSION = 2  # files saved before the record existed count as version 1 (not read)
@@ -380,11 +396,10 @@ def _file_record(data: bytes) -> dict:
 
 # ------------------------------------------------------------------------- reading
 
-def load(directory):
-    """The :class:`~auv_mujoco.result.Result` saved in ``directory``, every file checked
+def load(directory, result_class):
+    """The run saved in ``directory`` as a ``result_class``
+    (:class:`~auv_mujoco.result.Result`, whose ``load`` calls this), every file checked
     (see the module); one ConfigError naming the file and what failed otherwise."""
-    from auv_mujoco.result import Result
-
     d = _directory(directory)
     meta_path = d / METADATA
     if not meta_path.is_file():
@@ -422,9 +437,9 @@ def load(directory):
     def stack(names):
         return np.column_stack([columns[n] for n in names])
 
-    return Result(t=columns["t"], eta=stack(vehicle.eta_names), nu=stack(vehicle.nu_names),
-                  eta_d=stack(ETA_D_NAMES),
-                  tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta)
+    return result_class(t=columns["t"], eta=stack(vehicle.eta_names),
+                        nu=stack(vehicle.nu_names), eta_d=stack(ETA_D_NAMES),
+                        tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta)
 
 
 def _check(path: Path, ok: bool, what: str, expected: str) -> None:

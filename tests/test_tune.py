@@ -19,7 +19,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.tune import FAMILIES, PARAMETERS, TuneSpec, tune
 from auv_mujoco.tune.cli import main
 from auv_mujoco.tune.journal import LocalJournal, WorkerMark, reap_orphans
-from auv_mujoco.tune.storage import finished, open_storage
+from auv_mujoco.tune.storage import fail_and_requeue, finished, open_storage
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = {"duration": 1.0, "population": 4, "workers": 0}
@@ -262,12 +262,12 @@ def test_journal_running_trial_of_a_dead_worker_is_requeued(tmp_path):
         trial.suggest_float("K1", 10.0, 1e4, log=True)
     mark = WorkerMark(tmp_path / "s.journal")
     mark.add(live.number)  # a live worker's trial stays; nobody lists the other one
-    assert reap_orphans(study, url) == 1
+    assert reap_orphans(study, url, fail_and_requeue) == 1
     states = {t.number: t.state.name for t in study.get_trials()}
     assert states == {live.number: "RUNNING", dead.number: "FAIL", 2: "WAITING"}
     assert study.trials[2].params == study.trials[dead.number].params
     mark.close()  # the worker is gone: its trial is re-queued too
-    assert reap_orphans(study, url) == 1 and study.trials[3].params == live.params
+    assert reap_orphans(study, url, fail_and_requeue) == 1 and study.trials[3].params == live.params
 
 
 def _run(family="hybrid", duration=20.0, **gains):

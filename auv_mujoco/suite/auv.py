@@ -59,7 +59,20 @@ def build(task_name: str, task_kwargs=None, environment_kwargs=None) -> AUVEnvir
                                TIME_LIMITS[task_name])
     task = _BUILDERS[task_name](**{k: v for k, v in kwargs.items() if k != "time_limit"})
     physics = Physics.from_table1(limits=task.limits, vehicle=task.vehicle)
-    return AUVEnvironment(task_name, physics, task, kwargs, env_kwargs)
+    return AUVEnvironment(task_name, physics, task, kwargs, env_kwargs, _restored)
+
+
+def _restored(task_name: str, task_kwargs: dict, environment_kwargs: dict,
+              state: dict) -> AUVEnvironment:
+    """A copied or unpickled environment: built afresh, then given the state."""
+    env = build(task_name, task_kwargs, environment_kwargs)
+    env._task = state["task"]
+    env.task_kwargs = state["task_kwargs"]
+    env._physics.set_disturbance(state["disturbance"])
+    env._physics.set_integration_state(state["physics"])
+    env._step_count = state["step_count"]
+    env._reset_next_step = state["reset_next_step"]
+    return env
 
 
 _BUILDERS = {}

@@ -295,18 +295,21 @@ class AUVEnvironment(control.Environment):
     control steps) and ``environment_kwargs`` (with ``n_sub_steps``), as given: the
     environment's reported configuration.
 
-    ``step`` checks the action (:func:`~.actions.check_action`) even when it starts a
+    ``rebuild(task_name, task_kwargs, environment_kwargs, state)`` makes a copy or an
+    unpickled one (the suite's builder, given by it). ``step`` checks the action
+    (:func:`~.actions.check_action`) even when it starts a
     new episode instead; see the module for ``close``, copying and pickling.
     """
 
     def __init__(self, task_name: str, physics, task, task_kwargs: dict,
-                 environment_kwargs: dict):
+                 environment_kwargs: dict, rebuild):
         if physics.timestep() != PHYSICS_TIMESTEP:
             raise RuntimeError(f"the AUV models' physics step is {PHYSICS_TIMESTEP:g} s, "
                                f"got {physics.timestep():g} s")
         self.task_name = task_name
         self.task_kwargs = task_kwargs
         self.environment_kwargs = environment_kwargs
+        self._rebuild = rebuild  # (task_name, task_kwargs, environment_kwargs, state) -> env
         self._closed = False
         time_limit = task_kwargs["time_limit"]
         super().__init__(physics, task, time_limit=time_limit, **environment_kwargs)
@@ -343,19 +346,4 @@ class AUVEnvironment(control.Environment):
                  "step_count": self._step_count, "reset_next_step": self._reset_next_step,
                  "task_kwargs": self.task_kwargs}
         kwargs = {k: v for k, v in self.task_kwargs.items() if k != "random"}
-        return (_restored, (self.task_name, kwargs, self.environment_kwargs, state))
-
-
-def _restored(task_name: str, task_kwargs: dict, environment_kwargs: dict,
-              state: dict) -> AUVEnvironment:
-    """A copied or unpickled environment: built afresh, then given the state."""
-    from auv_mujoco.suite.auv import build
-
-    env = build(task_name, task_kwargs, environment_kwargs)
-    env._task = state["task"]
-    env.task_kwargs = state["task_kwargs"]
-    env._physics.set_disturbance(state["disturbance"])
-    env._physics.set_integration_state(state["physics"])
-    env._step_count = state["step_count"]
-    env._reset_next_step = state["reset_next_step"]
-    return env
+        return (self._rebuild, (self.task_name, kwargs, self.environment_kwargs, state))

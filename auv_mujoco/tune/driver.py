@@ -197,7 +197,7 @@ def _work(spec: TuneSpec, index: int, existing: int, on_trial,
                 return objective(trial)
 
         def allowed() -> bool:  # with the claim lock held
-            reap_orphans(study, spec.storage_url)
+            reap_orphans(study, spec.storage_url, fail_and_requeue)
             return may_ask(study.get_trials(deepcopy=False), spec.trials)
 
         def gate(study, trial):
@@ -311,7 +311,7 @@ def _reap(spec: TuneSpec, study) -> None:
     lock = ClaimLock.for_storage(spec.storage_url, spec.out)
     lock.acquire()
     try:
-        reap_orphans(study, spec.storage_url)
+        reap_orphans(study, spec.storage_url, fail_and_requeue)
     finally:
         lock.release()
 

@@ -266,17 +266,17 @@ def _live_numbers(journal: Path) -> set[int]:
     return live
 
 
-def reap_orphans(study, url: str) -> int:
+def reap_orphans(study, url: str, fail_and_requeue) -> int:
     """On a journal storage, with the claim lock held: fail each running trial no live
-    worker lists and re-queue it with the same parameters; returns how many. Every
+    worker lists and re-queue it with the same parameters
+    (``fail_and_requeue(study, trial_id)``: :func:`auv_mujoco.tune.storage.fail_and_requeue`,
+    which builds on this module); returns how many. Every
     trial is created and listed under the claim lock, so a running trial nobody lists
     was left by a process that died. Other storages: 0 (their heartbeat does this)."""
     journal = journal_path(url)
     if journal is None:
         return 0
     from optuna.trial import TrialState
-
-    from auv_mujoco.tune.storage import fail_and_requeue  # storage imports this module
 
     running = [t for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))]
     if not running:
