@@ -375,12 +375,14 @@ def _canonical(scenario, params, gains, engine_options: dict,
         "vehicle": _signless(pairs(_overrides(params, nominal))),
         "gains": _signless(pairs(_overrides(gains, _default(ControllerGains)))),
         "scenario": _signless(pairs(extra)),
-        "engine_options": _signless(pairs(_engine_identity(engine, engine_options))),
+        "engine_options": _signless(pairs(_engine_identity(engine, engine_options,
+                                                           vehicle_named(scenario.vehicle)))),
     }
 
 
-def _engine_identity(engine: str, options: dict) -> dict:
-    """The engine options that make the run what it is (see :func:`_canonical`)."""
+def _engine_identity(engine: str, options: dict, vehicle) -> dict:
+    """The engine options that make the run what it is (see :func:`_canonical`): a model
+    path left out when it is the engine's default model for ``vehicle``."""
     if not options:
         return {}
     cls = ENGINES.lookup(engine)
@@ -393,6 +395,7 @@ def _engine_identity(engine: str, options: dict) -> dict:
         if name.endswith("_path") and value is not None:
             value = str(Path(value).resolve())
             default = getattr(cls, "default_model", None)
+            default = default(vehicle) if callable(default) else default
             if default is not None and value == str(Path(default).resolve()):
                 continue
         if name in defaults and freeze(defaults[name]) == freeze(value):

@@ -532,6 +532,13 @@ def test_one_run_one_hash_across_spellings_of_engine_options_and_starts():
                     {"fluid_hull": None}, {"model_path": DEFAULT_MODEL},
                     {"model_path": str(DEFAULT_MODEL)}):
         assert RunConfig.from_options("hybrid", "mujoco", **options).run_key() == key, options
+    # The default model is the vehicle's own: the free vehicle's scene is its default,
+    # the planar scene is not.
+    free = RunConfig.from_options("hybrid", "mujoco", vehicle="free").run_key()
+    assert RunConfig.from_options("hybrid", "mujoco", vehicle="free",
+                                  model_path=DEFAULT_MODEL.parent / "scene6.xml").run_key() == free
+    assert RunConfig.from_options("hybrid", "mujoco", vehicle="free",
+                                  model_path=DEFAULT_MODEL).run_key() != free
     rel = os.path.relpath(DEFAULT_MODEL)
     assert RunConfig.from_options("hybrid", "mujoco", model_path=rel).run_key() == key
     assert RunConfig.from_options("hybrid", "mujoco", model_path=Path(rel)).run_key() == key

@@ -207,6 +207,12 @@ class MujocoEngine(Engine):
     implementation_options = ("passive",)
     hydrodynamics_modes = HYDRODYNAMICS  # every family's: "table1", "fluid"
 
+    @staticmethod
+    def default_model(vehicle) -> Path:
+        """The model a run of ``vehicle`` loads when ``model_path`` is None (a RunConfig
+        leaves that path out of the run's identity)."""
+        return scene_path(vehicle)
+
     @classmethod
     def check_options(cls, options: dict) -> None:
         """The options' values, checked as the engine checks them, without building it
@@ -234,7 +240,7 @@ class MujocoEngine(Engine):
         hull = _hull(opts["fluid_hull"])
         if opts["model_path"] is not None and not isinstance(opts["model_path"], (str, Path)):
             raise ConfigError("model_path", opts["model_path"], "None or a file path (a string)")
-        self.model_path = Path(scene_path(self.vehicle) if opts["model_path"] is None
+        self.model_path = Path(self.default_model(self.vehicle) if opts["model_path"] is None
                                else opts["model_path"])
         self.hull = hull
         self.model = load_model(self.model_path,
