@@ -10,6 +10,7 @@ from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError, ConfigError, DivergenceError, RenderError
 from auv_mujoco.params import AUVParams
 from auv_mujoco.result import Result
+from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.scenario import Scenario
 from auv_mujoco.simulate import simulate
 from auv_mujoco.vehicles import VEHICLES, Vehicle, register_vehicle
@@ -24,6 +25,7 @@ __all__ = [
     "ENGINES",
     "RenderError",
     "Result",
+    "RunConfig",
     "Scenario",
     "VEHICLES",
     "Vehicle",

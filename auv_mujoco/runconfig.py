@@ -136,6 +136,11 @@ class RunConfig:
         for name in ("duration", "dt", "noise_std", "t_from"):
             set_(self, name, check_finite(p + name, getattr(self, name)) + 0.0)
         set_(self, "seed", check_int(p + "seed", self.seed, minimum=0))
+        if isinstance(self.vehicle, str):  # a vehicle's name where its parameters go
+            raise ConfigError(p + "vehicle", self.vehicle,
+                              "a mapping {name: value} of AUVParams changes (the vehicle "
+                              f"itself is scenario={{'vehicle': {self.vehicle!r}}}, or "
+                              f"RunConfig.from_options(..., vehicle={self.vehicle!r}))")
         for name in _PAIR_FIELDS:
             set_(self, name, checked_pairs(p + name, getattr(self, name)))
         scenario, params, gains, engine_options = self.parts()

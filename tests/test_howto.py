@@ -78,3 +78,69 @@ def test_the_compiled_loop_says_why_it_does_not_take_the_new_law(my_pd):
         simulate("my_pd", duration=0.1, compiled=True)
     assert "the controller must be a registered name with a compiled law (fsmc, hybrid, " \
            "pd)" in str(err.value)
+
+
+# -- A vehicle: one Vehicle value (a file in auv_mujoco/vehicles/) plus its model --------
+
+@pytest.fixture
+def heavy():
+    """The docs' example vehicle, registered for one test and removed after it."""
+    import dataclasses
+
+    from auv_mujoco import AUVParams
+    from auv_mujoco.vehicles import PLANAR, VEHICLES, register_vehicle
+
+    vehicle = register_vehicle(dataclasses.replace(
+        PLANAR, name="heavy", defaults=AUVParams(mass=260.0, inertia_z=70.0),
+        description="the paper's hull carrying a 75 kg payload"))
+    try:
+        yield vehicle
+    finally:
+        VEHICLES.pop("heavy")
+
+
+def test_a_new_vehicle_runs_on_both_engines_with_its_own_parameters(heavy):
+    from auv_mujoco import AUVParams
+
+    common = dict(duration=1.0, noise_std=0.0)
+    analytic = simulate("hybrid", "analytic", vehicle="heavy", **common)
+    mujoco = simulate("hybrid", "mujoco", vehicle="heavy", **common)
+    np.testing.assert_allclose(mujoco.eta, analytic.eta, rtol=0, atol=1e-9)
+    # It is the planar vehicle with its defaults as the nominal (and plant) parameters.
+    same = simulate("hybrid", "analytic", params=AUVParams(mass=260.0, inertia_z=70.0),
+                    **common)
+    np.testing.assert_array_equal(analytic.eta, same.eta)
+    assert analytic.metadata["params"]["mass"] == 260.0
+    assert analytic.metadata["run"]["scenario"]["vehicle"] == "heavy"
+    assert analytic.metadata["config_hash"] != same.metadata["config_hash"]
+    # The option table knows it: the free vehicle's fields are refused on it.
+    with pytest.raises(ConfigError, match="thrust_offset"):
+        simulate("hybrid", vehicle="heavy", duration=0.1, thrust_offset=(0.0, 0.0, -0.1))
+
+
+# -- A study: runs described as RunConfigs, measured from their Results -------------------
+
+def switching_gain_study(gains=(500.0, 1000.0), engines=("analytic", "mujoco"),
+                         duration=2.0):
+    """The docs' example study: the hybrid's steady RMS position error against K_s."""
+    from auv_mujoco import RunConfig
+
+    configs = {(k, engine): RunConfig("hybrid", engine, duration=duration,
+                                      gains={"K_s": (k, k)}, t_from=duration / 2)
+               for k in gains for engine in engines}      # every run checked up front
+    rows = {}
+    for (k, engine), config in configs.items():
+        m = simulate(config).metrics(t_from=config.t_from)
+        rows[k, engine] = float(np.hypot(m["rms_e_x"], m["rms_e_y"]))
+    return rows
+
+
+def test_the_example_study_measures_what_it_says():
+    rows = switching_gain_study()
+    assert set(rows) == {(500.0, "analytic"), (500.0, "mujoco"), (1000.0, "analytic"),
+                         (1000.0, "mujoco")}
+    for k in (500.0, 1000.0):  # the two engines agree on each run
+        assert rows[k, "mujoco"] == pytest.approx(rows[k, "analytic"], rel=1e-6)
+    assert rows[500.0, "analytic"] != rows[1000.0, "analytic"]  # K_s acts
+    with pytest.raises(ConfigError, match="K_s"):  # a bad run is refused before any runs
+        switching_gain_study(gains=(500.0, -1.0))

@@ -146,3 +146,14 @@ def test_the_three_config_readers_refuse_a_bad_file_with_one_message(tmp_path):
                    "of at most 1024 KiB (this is not a regular file)"),
     ]:
         assert _refusals(path) == [line] * 3
+
+
+def test_a_vehicle_name_where_its_parameters_go_says_where_it_belongs():
+    with pytest.raises(ConfigError) as err:
+        RunConfig("hybrid", vehicle="free")
+    assert str(err.value) == (
+        "RunConfig.vehicle='free' is invalid: expected a mapping {name: value} of AUVParams "
+        "changes (the vehicle itself is scenario={'vehicle': 'free'}, or "
+        "RunConfig.from_options(..., vehicle='free'))")
+    assert RunConfig("hybrid", scenario={"vehicle": "free"}) == \
+        RunConfig.from_options("hybrid", vehicle="free")
