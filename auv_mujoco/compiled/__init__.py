@@ -18,7 +18,7 @@ run in a fresh checkout compiles them once (seconds).
 
 import importlib
 
-from auv_mujoco.compiled.registry import available, loop_module, unsupported_reason
+from auv_mujoco.compiled.coverage import available, loop_module, unsupported_reason
 
 __all__ = ["available", "run_compiled", "unsupported_reason"]
 

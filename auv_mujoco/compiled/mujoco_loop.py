@@ -28,7 +28,7 @@ as MuJoCo does (``time + timestep`` per step, exactly), and every block ends wit
 Failed state/tau checks are re-raised by ``check_state`` / ``check_tau``
 (:func:`~.blocks.raise_failed_check`).
 
-Not covered (``registry.unsupported_reason``): ``passive="python"`` (a Python callback per
+Not covered (``coverage.unsupported_reason``): ``passive="python"`` (a Python callback per
 RK4 stage is the cost this loop removes). A MuJoCo *error* (not a warning) inside the
 kernel's ``mj_step`` would end the process, since no Python frame can catch it there;
 this model's ``mj_step`` has none to raise (fixed-size model, no contacts).
