@@ -1,8 +1,8 @@
 """MuJoCo engine: the MJCF vehicle of ``models/`` behind the analytic engine's interface.
 
 One engine for every vehicle: the vehicle's dynamics family (``vehicle.family``) picks
-the kind of joints it moves on, and so how the model is configured, read and written
-(:class:`PlanarJoints`, :class:`FreeJoint`).
+how it sits in MuJoCo, and so how the model is configured, read and written
+(:data:`~auv_mujoco.mujoco.families.FAMILIES`, shared with the renderer and the suite).
 
 The controller acts only through the vehicle's motors (``data.ctrl`` = tau, body
 frame, via site gear; ``vehicle.actuators``). The disturbance E (body frame, Eq. 33)
@@ -31,23 +31,15 @@ import numpy as np
 
 from auv_mujoco.engines.base import Engine, register_engine, thrust_line
 from auv_mujoco.errors import ConfigError, DivergenceError
-from auv_mujoco.laws import free as free_law
-from auv_mujoco.laws.hydro import DISTURBANCE, FREE_CURRENT, FREE_DISTURBANCE
-from auv_mujoco.laws.planar import kinematics, to_body
 from auv_mujoco.mujoco import capi
-from auv_mujoco.mujoco.free import FREE_HYDRODYNAMICS, configure_free, resolve_free_ids
-from auv_mujoco.mujoco.hydrodynamics import (
-    HYDRODYNAMICS,
-    FluidHull,
-    configure,
-    configure_table1_current,
-)
-from auv_mujoco.mujoco.model import load_model, resolve_ids, scene_path
+from auv_mujoco.mujoco.families import FAMILIES
+from auv_mujoco.mujoco.hydrodynamics import HYDRODYNAMICS, FluidHull
+from auv_mujoco.mujoco.model import load_model, scene_path
 from auv_mujoco.mujoco.passive import CALLBACKS, PassiveForces
 from auv_mujoco.validation import check_choice
 from auv_mujoco.vehicles import PLANAR
 
-__all__ = ["INTEGRATORS", "JOINTS", "FreeJoint", "MujocoEngine", "PlanarJoints"]
+__all__ = ["INTEGRATORS", "MujocoEngine"]
 
 INTEGRATORS = {
     "RK4": mujoco.mjtIntegrator.mjINT_RK4,
@@ -76,127 +68,11 @@ def _hull(value) -> FluidHull | None:
     raise ConfigError("fluid_hull", value, "None or a FluidHull(semi_axes, fluidcoef)")
 
 
-class PlanarJoints:
-    """The planar family's joints: slides ``x``, ``y`` and hinge ``yaw`` (earth frame),
-    configured by :mod:`auv_mujoco.mujoco.hydrodynamics`; coefficients laid out as
-    ``COEF_NAMES`` (``FREE_COEF_NAMES`` in a current, ``table1`` mode)."""
-
-    hydrodynamics_modes = HYDRODYNAMICS
-
-    @staticmethod
-    def configure(engine, params) -> np.ndarray:
-        engine.ids = resolve_ids(engine.model, engine.model_path)
-        if engine.with_current and engine.hydrodynamics == "table1":
-            return configure_table1_current(engine.model, engine.ids, params)
-        return configure(engine.hydrodynamics, engine.model, engine.ids, params)
-
-    @staticmethod
-    def passive_current(engine) -> bool:
-        """Whether the applied terms carry the current (table1 mode in a current)."""
-        return engine.with_current and engine.hydrodynamics == "table1"
-
-    @staticmethod
-    def views(engine) -> None:
-        coef = engine.forces.coefficients
-        current = engine.forces.vehicle == capi.PLANAR_CURRENT
-        engine._disturbance = coef[FREE_DISTURBANCE if current else DISTURBANCE]  # views
-        engine._current = coef[FREE_CURRENT] if current else None
-        acts = engine.ids.actuators
-        engine._ctrl = (engine.data.ctrl[: 3] if acts == (0, 1, 2) else None)
-        engine._qpos, engine._qvel = engine.data.qpos, engine.data.qvel  # fixed buffers
-        engine._qpos_adr = engine.ids.qpos
-        engine._dof_adr = engine.ids.dof
-
-    @staticmethod
-    def reset(engine, eta0, nu0) -> None:
-        eta0 = np.asarray(eta0, dtype=float)
-        nu0 = np.asarray(nu0, dtype=float)
-        w = kinematics(float(eta0[2]), float(nu0[0]), float(nu0[1]), float(nu0[2]))
-        for k in range(3):
-            engine.data.qpos[engine._qpos_adr[k]] = eta0[k]
-            engine.data.qvel[engine._dof_adr[k]] = w[k]
-        engine.apply((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-
-    @staticmethod
-    def state(engine) -> tuple[np.ndarray, np.ndarray]:
-        q, w = engine._qpos, engine._qvel
-        ix, iy, iyaw = engine._qpos_adr
-        dx, dy, dyaw = engine._dof_adr
-        psi = q.item(iyaw)
-        u, v = to_body(psi, w.item(dx), w.item(dy))
-        return np.array((q.item(ix), q.item(iy), psi)), np.array((u, v, w.item(dyaw)))
-
-    @staticmethod
-    def set_current(engine, current) -> None:
-        if engine.hydrodynamics == "fluid":
-            engine.model.opt.wind[:2] = current
-        if engine._current is not None:
-            engine._current[:] = current
-        elif engine.hydrodynamics != "fluid" and (current[0] != 0.0 or current[1] != 0.0):
-            raise ConfigError("current", tuple(current),
-                              "still water for an engine built without a current")
-
-
-class FreeJoint:
-    """The free family's joint: one free joint (position, quaternion), configured by
-    :mod:`auv_mujoco.mujoco.free`; coefficients laid out as ``FREE_COEF_NAMES``."""
-
-    hydrodynamics_modes = FREE_HYDRODYNAMICS
-
-    @staticmethod
-    def configure(engine, params) -> np.ndarray:
-        engine.ids = resolve_free_ids(engine.model, engine.model_path)
-        return configure_free(engine.hydrodynamics, engine.model, engine.ids, params,
-                              engine.thrust_offset)
-
-    @staticmethod
-    def passive_current(engine) -> bool:
-        return False  # the free layout always holds the current
-
-    @staticmethod
-    def views(engine) -> None:
-        coef = engine.forces.coefficients
-        engine._disturbance = coef[FREE_DISTURBANCE]  # views
-        engine._current = coef[FREE_CURRENT]
-        acts = engine.ids.actuators
-        engine._ctrl = engine.data.ctrl[:6] if acts == tuple(range(6)) else None
-        a, d = engine.ids.qpos, engine.ids.dof
-        engine._qpos, engine._qvel = engine.data.qpos[a: a + 7], engine.data.qvel[d: d + 6]
-        engine._s = np.zeros(12)  # (eta, nu); _s[5] the previous heading
-
-    @staticmethod
-    def reset(engine, eta0, nu0) -> None:
-        eta0 = [float(x) for x in eta0]
-        nu0 = [float(x) for x in nu0]
-        q = free_law.quaternion(eta0[3], eta0[4], eta0[5])
-        engine._qpos[:3] = eta0[:3]
-        engine._qpos[3:] = q
-        engine._qvel[:3] = free_law.to_earth(free_law.rotation(*q), *nu0[:3])
-        engine._qvel[3:] = nu0[3:]
-        engine._s[5] = eta0[5]
-        engine.apply(np.zeros(6), (0.0, 0.0, 0.0), (0.0, 0.0))
-
-    @staticmethod
-    def state(engine) -> tuple[np.ndarray, np.ndarray]:
-        s = engine._s
-        free_law.observe(engine.data.qpos, engine.ids.qpos, engine.data.qvel, engine.ids.dof, s)
-        return s[:6].copy(), s[6:].copy()
-
-    @staticmethod
-    def set_current(engine, current) -> None:
-        # the applied terms' input and MuJoCo's wind (the fluid model's medium velocity;
-        # no effect in table1 mode, whose medium has no density)
-        engine._current[:] = current
-        engine.model.opt.wind[:2] = current
-
-
-JOINTS = {"planar": PlanarJoints, "free": FreeJoint}  # by dynamics family
-
-
 @register_engine("mujoco")
 class MujocoEngine(Engine):
     """The vehicle in MuJoCo; ``model`` and ``data`` are public for renderers,
-    ``joints`` the family's :class:`PlanarJoints` or :class:`FreeJoint`."""
+    ``family`` how the vehicle's family sits in MuJoCo
+    (:class:`~auv_mujoco.mujoco.families.Family`)."""
 
     options = tuple(_DEFAULTS)
     option_defaults = _DEFAULTS
@@ -229,12 +105,12 @@ class MujocoEngine(Engine):
     def __init__(self, params, dt, *, vehicle=PLANAR, thrust_offset=(0.0, 0.0, 0.0),
                  current: bool = False, **options):
         super().__init__(params, dt, vehicle=vehicle, **options)
-        self.joints = joints = JOINTS[self.vehicle.family]
+        self.family = family = FAMILIES[self.vehicle.family]
         self.thrust_offset = thrust_line(self.vehicle, thrust_offset)
         self.with_current = bool(current)
         opts = {**_DEFAULTS, **options}
         self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"],
-                                          joints.hydrodynamics_modes)
+                                          family.hydrodynamics)
         self.integrator = check_choice("integrator", opts["integrator"], INTEGRATORS)
         passive = check_choice("passive", opts["passive"], CALLBACKS)
         hull = _hull(opts["fluid_hull"])
@@ -246,14 +122,22 @@ class MujocoEngine(Engine):
         self.model = load_model(self.model_path,
                                 hull_size=None if hull is None else hull.semi_axes,
                                 hull_fluidcoef=None if hull is None else hull.fluidcoef)
-        coefficients = joints.configure(self, params)
+        self.ids = family.resolve(self.model, self.model_path)
+        coefficients = family.configure(self.hydrodynamics, self.model, self.ids, params,
+                                        self.thrust_offset, current=self.with_current)
+        terms = family.terms(self.hydrodynamics, self.with_current)
         self.model.opt.timestep = dt
         self.model.opt.integrator = INTEGRATORS[self.integrator]
         self.data = mujoco.MjData(self.model)
         mujoco.mj_setConst(self.model, self.data)
         self.forces = PassiveForces(self.data, self.ids, coefficients, kind=passive,
-                                    current=joints.passive_current(self))
-        joints.views(self)
+                                    current=terms.passive_current)
+        coef = self.forces.coefficients
+        self._disturbance = coef[terms.disturbance]  # views
+        self._current = None if terms.current is None else coef[terms.current]
+        acts = self.ids.actuators
+        self._ctrl = self.data.ctrl[: len(acts)] if acts == tuple(range(len(acts))) else None
+        self._scratch = family.scratch()  # the reader's history (the free heading)
         self._t_prev = 0.0
         self._sessions = 0
         # Live view of MuJoCo's warning counters: it ignores a bad ctrl and resets mjData
@@ -278,13 +162,15 @@ class MujocoEngine(Engine):
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.ids.home_key)
         else:
             mujoco.mj_resetData(self.model, self.data)
-        self.joints.reset(self, eta0, nu0)
+        self.family.write_state(self.data, self.ids, eta0, nu0, self._scratch)
+        self.apply(np.zeros(len(self.ids.actuators)), (0.0, 0.0, 0.0),
+                   None if self._current is None else (0.0, 0.0))
         self.forward()
         self._t_prev = self.data.time
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """``(eta, nu)``: earth-frame pose and body velocity, read from MuJoCo's state."""
-        return self.joints.state(self)
+        return self.family.state(self.data, self.ids, self._scratch)
 
     def apply(self, tau, disturbance, current=None) -> None:
         """Set ``tau`` on the actuators (data.ctrl), hold ``E`` for the applied terms and
@@ -302,7 +188,15 @@ class MujocoEngine(Engine):
         medium's velocity) for the fluid model, the applied terms' input where they
         hold one (refused, non-zero, for an engine built without a current that has
         nowhere to put it)."""
-        self.joints.set_current(self, current)
+        if self._current is not None:
+            self._current[:] = current
+        elif self.hydrodynamics != "fluid" and (current[0] != 0.0 or current[1] != 0.0):
+            raise ConfigError("current", tuple(current),
+                              "still water for an engine built without a current")
+        if self._current is not None or self.hydrodynamics == "fluid":
+            # MuJoCo's wind, the fluid model's medium velocity (no effect in table1
+            # mode, whose medium has no density)
+            self.model.opt.wind[:2] = current
 
     def step(self, tau, disturbance, current=None) -> None:
         """One ``mj_step`` of ``dt`` with ``tau`` (actuators), ``E`` (applied) and the

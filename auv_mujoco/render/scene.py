@@ -10,9 +10,10 @@ fixed markers (site group 2) are hidden so that any reference is drawn correctly
 A result is replayed on its vehicle's scene (:attr:`Vehicle.scene
 <auv_mujoco.vehicles.Vehicle.scene>`: ``models/scene.xml`` for the planar vehicle,
 ``scene6.xml`` for the free one), its pose written into qpos as the vehicle's
-:attr:`~auv_mujoco.vehicles.Vehicle.family` holds it (:data:`JOINTS`: one value per
-slide or hinge joint, or a free joint's position and the quaternion of its Euler
-angles), with each out-of-plane coordinate the vehicle moves (depth, roll, pitch) in
+:attr:`~auv_mujoco.vehicles.Vehicle.family` holds it
+(:data:`~auv_mujoco.mujoco.families.FAMILIES`, as the MuJoCo engine writes it: one
+value per slide or hinge joint, or a free joint's position and the quaternion of its
+Euler angles), with each out-of-plane coordinate the vehicle moves (depth, roll, pitch) in
 the overlay.
 
 Requires ``MUJOCO_GL`` to be set before ``mujoco`` is imported (see ``backend``).
@@ -26,13 +27,13 @@ import mujoco
 import numpy as np
 
 from auv_mujoco.errors import RenderError
-from auv_mujoco.mujoco.free import resolve_free_ids
-from auv_mujoco.mujoco.model import MODELS_DIR, load_model, resolve_ids
+from auv_mujoco.mujoco.families import FAMILIES
+from auv_mujoco.mujoco.model import MODELS_DIR, load_model
 from auv_mujoco.render.polyline import simplify
 from auv_mujoco.render.settings import RenderSettings
 from auv_mujoco.vehicles import PLANAR, Vehicle, vehicle_of
 
-__all__ = ["JOINTS", "FrameRenderer", "Joint", "Track"]
+__all__ = ["FrameRenderer", "Track"]
 
 PATH_DEPTH = -0.3  # [m] z of the travelled path, below the hull's axis
 REFERENCE_DEPTH = -0.32  # [m] z of the reference, just under the travelled path
@@ -51,37 +52,6 @@ _MARKER_GROUP = 2  # site group of scene.xml's fixed reference markers
 _EYE = np.eye(3).ravel()
 
 
-def _free_qpos(vehicle: Vehicle, eta: np.ndarray) -> np.ndarray:
-    """(F, 7): the position, then the quaternion (w, x, y, z) of (phi, theta, psi)."""
-    from auv_mujoco.laws.free import quaternion
-
-    q = getattr(quaternion, "py_func", quaternion)  # plain Python: no compiling
-    position = eta[:, [vehicle.slots.index(s) for s in (0, 1, 2)]]
-    angles = eta[:, [vehicle.slots.index(s) for s in (3, 4, 5)]]
-    quat = np.array([q(*row) for row in angles], dtype=float).reshape(-1, 4)
-    return np.column_stack([position, quat])
-
-
-@dataclasses.dataclass(frozen=True)
-class Joint:
-    """How a kind of vehicle joint holds a pose: ``resolve(model, path)`` its ids in a
-    compiled model, ``addresses(ids)`` the qpos entries it fills, ``qpos(vehicle, eta)``
-    the values of those entries for each row of ``eta`` (F, dof)."""
-
-    resolve: object
-    addresses: object
-    qpos: object
-
-
-# Vehicle.family -> how its pose goes into qpos.
-JOINTS = {
-    "planar": Joint(resolve=lambda model, path: resolve_ids(model),
-                  addresses=lambda ids: list(ids.qpos),
-                  qpos=lambda vehicle, eta: eta),
-    "free": Joint(resolve=resolve_free_ids,
-                  addresses=lambda ids: list(range(ids.qpos, ids.qpos + 7)),
-                  qpos=_free_qpos),
-}
 # Out-of-plane slots -> (overlay label, value shown): depth as a length, angles in degrees.
 _OVERLAY = {2: ("z", lambda x: _fmt_length(float(x))),
             3: ("roll", lambda x: f"{np.degrees(x):+.3f} deg"),
@@ -94,7 +64,8 @@ class Track:
     ``(F, dof)`` of ``vehicle`` and ``eta_d`` ``(F, 3)`` earth frame, ``reference``
     ``(P, 3)`` the whole reference path (decimated), the pane's title (e.g.
     ``"hybrid · mujoco"``), and ``qpos`` ``(F, n)``: each frame's pose as the vehicle's
-    joint holds it (:data:`JOINTS`; the free vehicle: position and quaternion)."""
+    family holds it (:meth:`~auv_mujoco.mujoco.families.Family.pose_to_qpos`; the free
+    vehicle: position and quaternion)."""
 
     title: str
     t: np.ndarray
@@ -104,7 +75,7 @@ class Track:
     speed: float
     vertices: np.ndarray  # frame indices of the simplified travelled path
     vehicle: Vehicle = PLANAR
-    qpos: np.ndarray | None = None  # (F, n): the pose in the vehicle's joint's qpos
+    qpos: np.ndarray | None = None  # (F, n): the pose in the qpos of the vehicle's family
 
     @property
     def dof(self) -> int:
@@ -123,7 +94,7 @@ class Track:
                    t=result.t[idx], eta=eta, eta_d=result.eta_d[idx],
                    reference=ref[simplify(ref, max_vertices=n)], speed=settings.speed,
                    vertices=simplify(eta[:, :2], max_vertices=n), vehicle=vehicle,
-                   qpos=JOINTS[vehicle.family].qpos(vehicle, eta))
+                   qpos=FAMILIES[vehicle.family].pose_to_qpos(vehicle, eta))
 
 
 def _fmt_length(x: float, sign: str = "+") -> str:
@@ -199,11 +170,11 @@ class FrameRenderer:
         self.n_panes = n_panes
         self.vehicle = vehicle_of(vehicle)
         w, h = settings.width, settings.height
-        joint = JOINTS[self.vehicle.family]
+        family = FAMILIES[self.vehicle.family]
         model_path = MODELS_DIR / self.vehicle.scene if model_path is None else model_path
         self.model = load_model(model_path)
-        self.ids = joint.resolve(self.model, model_path)
-        self._qpos = joint.addresses(self.ids)
+        self.ids = family.resolve(self.model, model_path)
+        self._qpos = family.qpos_addresses(self.ids)
         self.camera = self._camera(model_path)
         self.seabed_z = _plain_seabed(self.model)
         vis = self.model.vis
