@@ -96,3 +96,45 @@ def test_a_vehicle_the_engines_cannot_step_is_refused():
     assert str(err.value) == ("thrust_offset=(0.0, 0.0, -0.1) is invalid: expected (0, 0, 0) "
                               "for the 'planar' vehicle (it models no thrust line off the "
                               "centre of gravity)")
+
+
+@pytest.mark.parametrize("vehicle", [PLANAR, FREE], ids=["planar", "free"])
+def test_the_engine_renderer_and_suite_place_a_family_alike(vehicle):
+    """For the same (eta, nu), the MuJoCo engine's reset and the suite physics'
+    set_state write the same qpos and qvel, the renderer's track of a result holds that
+    qpos, and the engine and the suite read back the same (eta, nu): one description of
+    how the vehicle's family sits in MuJoCo."""
+    from auv_mujoco import suite  # noqa: F401  (first: it picks the off-screen GL backend)
+    from auv_mujoco.mujoco.families import FAMILIES
+    from auv_mujoco.render.scene import Track
+    from auv_mujoco.render.settings import RenderSettings
+    from auv_mujoco.result import Result
+    from auv_mujoco.suite.physics import Physics
+
+    n, dof = 12, vehicle.dof
+    rng = np.random.default_rng(3)
+    angle = np.isin(vehicle.slots, (3, 4, 5))
+    eta = rng.uniform(-1.0, 1.0, (n, dof)) * np.where(angle, 1.5, 20.0)
+    nu = rng.uniform(-1.0, 1.0, (n, dof))
+    t = np.arange(n) * 0.1
+    result = Result(t=t, eta=eta, nu=nu, eta_d=np.zeros((n, 3)), tau=np.zeros((n, dof)))
+    track = Track.from_result(result, t, RenderSettings(width=64, height=48))
+    engine = make_engine("mujoco", P, DT, vehicle=vehicle)
+    physics = Physics.from_table1(vehicle=vehicle)
+    qpos = FAMILIES[vehicle.family].qpos_addresses(engine.ids)
+    heading = vehicle.slots.index(5)
+    for k in range(n):
+        engine.reset(eta[k], nu[k])
+        physics.set_state(eta[k], nu[k])
+        np.testing.assert_array_equal(physics.data.qpos, engine.data.qpos)
+        np.testing.assert_array_equal(physics.data.qvel, engine.data.qvel)
+        np.testing.assert_array_equal(track.qpos[k], engine.data.qpos[qpos])
+        eta_e, nu_e = engine.state()
+        eta_s, nu_s = physics.pose(), physics.body_velocity()
+        np.testing.assert_array_equal(nu_s, nu_e)
+        others = np.arange(dof) != heading
+        np.testing.assert_array_equal(eta_s[others], eta_e[others])
+        # the engine's heading is continuous from the reset's, the suite's in [-pi, pi)
+        assert abs(eta_s[heading] - eta_e[heading]) <= 1e-15
+        np.testing.assert_allclose(eta_e, eta[k], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(nu_e, nu[k], rtol=0, atol=1e-12)

@@ -57,19 +57,20 @@ def test_result_projection_follows_the_vehicle_data(monkeypatch):
 
 def test_render_track_writes_the_free_joints_quaternion_from_the_vehicle():
     from auv_mujoco.laws.free import quaternion
-    from auv_mujoco.render.scene import JOINTS, Track
+    from auv_mujoco.mujoco.families import FAMILIES
+    from auv_mujoco.render.scene import Track
     from auv_mujoco.render.settings import RenderSettings
 
     for vehicle in VEHICLES.values():
         r = _result(vehicle, n=4)
         track = Track.from_result(r, r.t, RenderSettings(width=64, height=48))
         assert track.vehicle is vehicle
-        expected = JOINTS[vehicle.family].qpos(vehicle, r.eta)
+        expected = FAMILIES[vehicle.family].pose_to_qpos(vehicle, r.eta)
         np.testing.assert_array_equal(track.qpos, expected)
     # The free joint: position then the unit quaternion of (phi, theta, psi).
     q = getattr(quaternion, "py_func", quaternion)
     free = _result(FREE, n=3)
-    qpos = JOINTS["free"].qpos(FREE, free.eta)
+    qpos = FAMILIES["free"].pose_to_qpos(FREE, free.eta)
     assert qpos.shape == (3, 7)
     np.testing.assert_array_equal(qpos[:, :3], free.eta[:, :3])
     np.testing.assert_array_equal(qpos[:, 3:], [q(*row[3:6]) for row in free.eta])
