@@ -82,6 +82,11 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/current.py": SIX,
     "auv_mujoco/mujoco/free.py": SIX,
     "auv_mujoco/laws/": MODEL + ["tests/test_fractional.py"] + LAWS,
+    "auv_mujoco/mujoco/families.py": ["tests/test_vehicle_engines.py",
+                                      "tests/test_mujoco_engine.py",
+                                      "tests/test_vehicle_surfaces.py"],
+    "auv_mujoco/vehicles/__init__.py": ["tests/test_vehicle_identity.py",
+                                        "tests/test_vehicle_engines.py", "tests/test_howto.py"],
     "auv_mujoco/vehicles/": ["tests/test_option_table.py"],
     "auv_mujoco/runconfig.py": ["tests/test_option_table.py", "tests/test_runconfig.py"],
 }
