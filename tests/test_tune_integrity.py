@@ -371,15 +371,15 @@ def test_a_search_space_out_of_domain_or_without_effect_is_refused(tmp_path, cap
 def test_effective_gains_are_exactly_the_options_a_run_reads():
     from auv_mujoco.tune.space import effective_gains
 
-    planar = {c: effective_gains(c, 3, {}) for c in ("fsmc", "hybrid", "pd")}
+    planar = {c: effective_gains(c, "planar", {}) for c in ("fsmc", "hybrid", "pd")}
     assert planar["pd"] == {"yaw", "saturation", "K1", "K2", "K3"}
     assert planar["hybrid"] == planar["fsmc"] | {"K1", "K2", "K3", "hybrid_sign"}
-    assert "boundary_layer" in effective_gains("fsmc", 3, {"switching": "sat"})
-    assert {"yaw_kp", "yaw_kd"} <= effective_gains("pd", 3, {"yaw": "hold"})
-    six = effective_gains("pd", 6, {})
+    assert "boundary_layer" in effective_gains("fsmc", "planar", {"switching": "sat"})
+    assert {"yaw_kp", "yaw_kd"} <= effective_gains("pd", "planar", {"yaw": "hold"})
+    six = effective_gains("pd", "free", {})
     assert six - planar["pd"] == {"attitude", "depth_kp", "depth_kd", "roll_kp", "roll_kd",
                                   "pitch_kp", "pitch_kd"}
-    assert effective_gains("pd", 6, {"attitude": "restoring"}) - planar["pd"] == {"attitude"}
+    assert effective_gains("pd", "free", {"attitude": "restoring"}) - planar["pd"] == {"attitude"}
     # each field said to have no effect is refused by simulate() too (that the table's
     # verdicts are the physics' is tests/test_option_table.py's)
     from auv_mujoco.simulate import simulate

@@ -27,26 +27,26 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws.options import ATTITUDE_MODES, SWITCHING, YAW_MODES
 from auv_mujoco.validation import check_finite, closest_name
 
-__all__ = ["DOF", "FAMILIES", "PARAMETERS", "Parameter", "SearchSpace", "effective_gains",
+__all__ = ["FAMILIES", "PARAMETERS", "Parameter", "SearchSpace", "effective_gains",
            "gains_from"]
 
 VECTOR_GAINS = ("K_s", "K1", "K2", "K3")
-DOF = 3  # the tuner's vehicle: planar (x, y, psi)
+VEHICLE = "planar"  # the tuner's vehicle: the paper's (x, y, psi)
 _DEFAULT = ControllerGains()
 _GATES = {"yaw": YAW_MODES, "switching": SWITCHING, "attitude": ATTITUDE_MODES}
 
 
-def effective_gains(controller: str, dof: int, options: dict) -> set[str]:
-    """The :class:`ControllerGains` fields that change a run of ``controller`` on the
-    vehicle with ``dof`` degrees of freedom (3: planar, 6: free) when the modes in
+def effective_gains(controller: str, vehicle, options: dict) -> set[str]:
+    """The :class:`ControllerGains` fields that change a run of ``controller`` on
+    ``vehicle`` (a :class:`~auv_mujoco.vehicles.Vehicle` or its name) when the modes in
     ``options`` (``yaw``, ``switching``, ``attitude``; one not there at its default) are
     set: those the option table (:mod:`auv_mujoco.vehicles.options`) says act. Any
     other field is read by no law of that run."""
-    from auv_mujoco.vehicles import vehicle_of_dof
+    from auv_mujoco.vehicles import vehicle_of
     from auv_mujoco.vehicles.options import inactive_options
 
     gains = _DEFAULT.replace(**{g: options[g] for g in _GATES if g in options})
-    vehicle = vehicle_of_dof(dof)
+    vehicle = vehicle_of(vehicle)
     return {name for name in ControllerGains.field_names()
             if not inactive_options(vehicle=vehicle, engine="analytic", controller=controller,
                                     gains=gains,
@@ -57,14 +57,14 @@ def _no_effect(name: str, family: str, options: dict) -> str:
     """Why ``name`` has no effect, and what would give it one."""
     hints = [f"{gate}={value!r}" for gate, values in _GATES.items() for value in values
              if gate not in ("attitude",) and value != options.get(gate)
-             and name in effective_gains(family, DOF, {**options, gate: value})]
+             and name in effective_gains(family, VEHICLE, {**options, gate: value})]
     if hints:
         return f"an option with an effect: {name} has none on the {family} controller " \
                f"unless {' or '.join(hints)} is fixed too"
-    if name in effective_gains(family, 6, {}):
+    if name in effective_gains(family, "free", {}):
         return f"an option with an effect: {name} acts on the 6-DOF vehicle only, and the " \
                "tuner's vehicle is planar"
-    users = [f for f in ("fsmc", "hybrid", "pd") if name in effective_gains(f, DOF, options)]
+    users = [f for f in ("fsmc", "hybrid", "pd") if name in effective_gains(f, VEHICLE, options)]
     return f"an option with an effect: {name} has none on the {family} controller" + (
         f" (it acts on {', '.join(users)})" if users else "")
 
@@ -225,7 +225,7 @@ def _check_effect(family: str, searched, ranges: dict, fixed: dict, source: str)
     effective: set[str] = set()
     for combo in itertools.product(*(p.choices for p in choices)):
         drawn = dict(zip((p.name for p in choices), combo, strict=True))
-        effective |= effective_gains(family, DOF, {**fixed, **drawn})
+        effective |= effective_gains(family, VEHICLE, {**fixed, **drawn})
     for kind, given in (("range", ranges), ("fix", fixed)):
         for name, value in given.items():
             if name not in effective:
