@@ -35,7 +35,10 @@
       <!-- m = 185 kg, I_z = 50 kg m^2 (Table 1); I_x = 5, I_y = I_z (hull of revolution). -->
       <inertial pos="0 0 0" mass="185" diaginertia="5 50 50"/>
       <!-- armature: isotropic added mass min(-X_udot, -Y_vdot, -Z_wdot) = 30 kg on the
-           translations, -K_pdot, -M_qdot, -N_rdot on the rotations. -->
+           translations, -K_pdot, -M_qdot, -N_rdot on the rotations. MJCF gives a free
+           joint one armature for all six dofs: 30 here, which is also -M_qdot and
+           -N_rdot; the engine writes roll's -K_pdot = 0.5 kg m^2 per dof (a plain
+           mj_step of this file has 30 on roll). -->
       <joint name="free" type="free" armature="30" damping="0"/>
       <include file="hull.xml"/>
       <site name="thruster" pos="0 0 0"/>

@@ -153,3 +153,28 @@ def test_model_without_the_vehicle_names_what_is_missing(tmp_path):
     with pytest.raises(ConfigError, match="a model with a joint named 'y'") as info:
         resolve_ids(model, other)
     assert str(other) in str(info.value)
+
+
+def test_the_free_vehicle_file_holds_what_the_engine_writes_for_the_defaults():
+    """models/auv6.xml as filed is the engine's table1 model of the default parameters,
+    but for the one value MJCF cannot hold: a free joint has one armature for its six
+    dofs, so roll's -K_pdot is written by the engine (the file says so)."""
+    from auv_mujoco.mujoco.free import configure_free, resolve_free_ids
+    from auv_mujoco.mujoco.model import MODELS_DIR
+    from auv_mujoco.vehicles import FREE
+
+    path = MODELS_DIR / FREE.body
+    as_filed, written = load_model(path), load_model(path)
+    configure_free("table1", written, resolve_free_ids(written, path), AUVParams(),
+                   (0.0, 0.0, 0.0))
+    for field in ("body_mass", "body_inertia", "body_ipos", "dof_damping", "dof_dampingpoly",
+                  "actuator_gear", "site_pos"):
+        np.testing.assert_array_equal(getattr(written, field), getattr(as_filed, field),
+                                      err_msg=field)
+    for field in ("gravity", "density", "viscosity"):
+        np.testing.assert_array_equal(getattr(written.opt, field), getattr(as_filed.opt, field),
+                                      err_msg=field)
+    p = AUVParams()
+    np.testing.assert_array_equal(as_filed.dof_armature, 30.0)
+    np.testing.assert_array_equal(written.dof_armature,
+                                  [30.0, 30.0, 30.0, -p.K_pdot, -p.M_qdot, -p.N_rdot])
