@@ -1,9 +1,10 @@
 """The AUV suite's tasks as Gymnasium environments, over the same dm_control physics.
 
-``import auv_mujoco.gym`` registers one environment per suite task::
+``import auv_mujoco.gym`` registers one environment per suite task (:data:`ENV_IDS`)::
 
-    auv_mujoco/TrackLissajous-v0   auv_mujoco/TrackNoise-v0
-    auv_mujoco/StationKeep-v0      auv_mujoco/TrackCircle-v0
+    auv_mujoco/TrackLissajous-v0   auv_mujoco/TrackNoise-v0   auv_mujoco/TrackCircle-v0
+    auv_mujoco/StationKeep-v0      (the planar vehicle)
+    auv_mujoco/DepthTrack-v0       (the vehicle free in six degrees of freedom)
 
     import gymnasium
     import auv_mujoco.gym
@@ -14,8 +15,10 @@
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
     frame = env.render()                     # (240, 320, 3) uint8, off-screen
 
-- **Spaces**: the action is the suite's ``a`` in [-1, 1]^3 (fractions of the thrust
-  limits: surge X, sway Y, yaw moment N), ``Box(-1, 1, (3,), float64)``. The observation
+- **Spaces**: the action is the suite's ``a`` in [-1, 1]^k, one fraction of the thrust
+  limits per motor of the task's vehicle: ``Box(-1, 1, (3,), float64)`` (surge X, sway
+  Y, yaw moment N) on the planar vehicle, ``(6,)`` (X, Y, Z, K, M, N) for
+  ``DepthTrack-v0``. The observation
   is the task's dict of observations joined into one ``Box`` of float64, in the task's
   order (``AUVEnv.observation_slices`` names each part; ``AUVEnv.unflatten`` splits an
   observation back): e.g. ``pose`` (x, y, sin psi, cos psi), ``velocity`` (u, v, r),

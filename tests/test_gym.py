@@ -161,3 +161,8 @@ def test_example_runs_a_random_policy_and_a_controller(tmp_path, capsys):
     import mediapy
 
     assert mediapy.read_image(out).shape == (120, 2 * 160, 3)
+
+
+def test_the_module_docstring_lists_every_id():
+    missing = [name for name in auv_gym.ENV_IDS.values() if name not in auv_gym.__doc__]
+    assert not missing, missing
