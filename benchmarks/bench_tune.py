@@ -9,7 +9,7 @@ process start-up and the claim lock), the overhead per trial, the share of the w
 own time once started (process start-up and imports excluded: what a long study
 approaches) with that start-up, and the 1,000-trial study's time extrapolated from the
 measured rate. A row amortises the overhead over 5 simulations per trial (``--seeds
-0:4``); the last row *runs* a 1,000-trial study (journal, 2 workers) and prints its
+0:5``); the last row *runs* a 1,000-trial study (journal, 2 workers) and prints its
 measured time. Every row ends with whether it reaches the aim, 90 % inside simulation.
 
     python benchmarks/bench_tune.py [--trials 150] [--duration 20] [--long 1000]
@@ -81,7 +81,7 @@ def main() -> None:
         seeds = tuple(range(5))
         _, _, run, wall = measure(max(10, args.trials // 4), 1, args.duration, root,
                                   "journal", seeds)
-        row("journal, 1, seeds 0:4", run, wall, 1, len(seeds))
+        row("journal, 1, seeds 0:5", run, wall, 1, len(seeds))
         if args.long:
             _, _, run, wall = measure(args.long, 2, args.duration, root, "journal")
             row("journal, 2 (full study)", run, wall, 2, 1)

@@ -277,3 +277,16 @@ def test_an_interrupt_exits_130(tmp_path, capsys, monkeypatch):
     rc, err = _run(capsys, [*QUICK, "--out", str(tmp_path)])
     assert rc == 130
     assert err == ["interrupted: finished runs are kept; rerun the same command to resume"]
+
+
+def test_one_seed_range_rule_stated_in_every_help_and_kept_by_the_parser():
+    """0:4 is four seeds (as Python's range), said the same way by both command lines."""
+    from auv_mujoco.sweep.cli import build_parser as sweep_parser
+    from auv_mujoco.sweep.parse import SEEDS_RULE, parse_seeds
+    from auv_mujoco.tune.cli import build_parser as tune_parser
+
+    assert parse_seeds("--seeds", "0:4") == (0, 1, 2, 3)
+    assert "0:4 is the 4 seeds 0, 1, 2, 3" in SEEDS_RULE
+    for parser in (sweep_parser(), tune_parser()):
+        (action,) = [a for a in parser._actions if "--seeds" in a.option_strings]
+        assert SEEDS_RULE in action.help

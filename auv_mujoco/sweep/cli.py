@@ -32,6 +32,7 @@ from auv_mujoco.processes import MAX_WORKERS, InterruptWatch, check_workers
 from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.sweep.parse import (
+    SEEDS_RULE,
     number,
     parse_assignment,
     parse_floats,
@@ -74,8 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
         "[vehicle], [controller], [scenario] tables (see auv_mujoco.sweep.spec_file)")
     add("--controllers", metavar="A,B", help="controllers, comma list (default: all registered)")
     add("--engines", metavar="A,B", help="engines, comma list (default analytic)")
-    add("--seeds", metavar="LIST", help="disturbance seeds: comma list and START:STOP ranges "
-        "(stop excluded), e.g. 0:10,42 (default 0)")
+    add("--seeds", metavar="LIST", help=f"disturbance seeds: {SEEDS_RULE} (default 0)")
     add("--noise", metavar="S1,S2", help="disturbance sigma [N, N, N m] (Eq. 33), comma list; "
         "robustness studies use 0.1 to 100 (default 0.1)")
     add("--perturb", metavar="FIELD=R1,R2", action="append", default=[],

@@ -46,8 +46,12 @@ def parse_floats(flag: str, text: str | None) -> tuple[float, ...] | None:
         raise ConfigError(flag, text, "a comma list of numbers") from None
 
 
+SEEDS_RULE = ("integers and START:STOP ranges, comma separated; a range stops before STOP, "
+              "as Python's range: 0:4 is the 4 seeds 0, 1, 2, 3")
+
+
 def parse_seeds(flag: str, text: str | None) -> tuple[int, ...] | None:
-    """``0:4,10`` -> (0, 1, 2, 3, 10)."""
+    """Seeds as :data:`SEEDS_RULE` says: ``0:4,10`` -> (0, 1, 2, 3, 10)."""
     if text is None:
         return None
     seeds: list[int] = []
@@ -56,7 +60,7 @@ def parse_seeds(flag: str, text: str | None) -> tuple[int, ...] | None:
             bounds = [parse_int(p) for p in item.split(":")]
         except ValueError:
             raise ConfigError(flag, text, "integers and START:STOP ranges, comma separated") \
-                from None
+                from None  # the rule's first words, as ever
         if len(bounds) == 1:
             seeds.append(bounds[0])
         elif len(bounds) == 2 and bounds[1] > bounds[0]:

@@ -19,7 +19,7 @@ noise and perturb axes: it cannot be combined with ``[sweep]`` ``seeds``, ``nois
 
     [sweep]
     controllers = ["fsmc", "hybrid"]
-    seeds = "0:4"            # or [0, 1, 2, 3]
+    seeds = "0:4"            # the 4 seeds 0, 1, 2, 3 (as [0, 1, 2, 3])
     noise = [0.1, 1.0, 10.0, 100.0]
     duration = 20.0
     [sweep.perturb]

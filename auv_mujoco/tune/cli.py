@@ -18,7 +18,7 @@ Examples::
 
     python -m auv_mujoco.tune --trials 1000 --workers 2 --out runs/tune
     python -m auv_mujoco.tune --family fsmc --range K_s=100:3000 --fix mu=1.5
-    python -m auv_mujoco.tune --seeds 0:4 --noise 0.1,10 --aggregate worst --trials 300
+    python -m auv_mujoco.tune --seeds 0:5 --noise 0.1,10 --aggregate worst --trials 300
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
 from auv_mujoco.streams import guarded_command
 from auv_mujoco.sweep.parse import (
+    SEEDS_RULE,
     number,
     parse_assignment,
     parse_floats,
@@ -100,7 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
         "mass=0.2; repeatable")
     add("--t-from", type=number("float", 0.0),
         help="start of the objectives' window [s] (default min(5, duration / 2))")
-    add("--seeds", metavar="LIST", help="disturbance seeds, e.g. 0:4,9 (default 0)")
+    add("--seeds", metavar="LIST", help=f"disturbance seeds: {SEEDS_RULE} (default 0)")
     add("--noise", metavar="S1,S2", help="disturbance sigma [N] per scenario (default 0.1)")
     add("--aggregate", help=f"robust objective over seeds x noise: {', '.join(AGGREGATES)} "
         f"(default {D.aggregate})")
