@@ -257,3 +257,14 @@ def test_six_dof_agreement_agrees_with_the_stored_figures():
     fresh = figures.measure(("six_dof",))
     bad = _disagreements(fresh, sorted(fresh))
     assert not bad, "figures drifted (python docs/figures.py --write):\n" + "\n".join(bad)
+
+
+def test_the_testing_reference_lists_every_test_file():
+    """docs/testing.md's table names each test file with its docstring's first paragraph."""
+    import ast
+
+    text = _text("docs/testing.md")
+    for path in sorted((ROOT / "tests").glob("test_*.py")):
+        doc = ast.get_docstring(ast.parse(path.read_text())) or ""
+        first = " ".join(doc.split("\n\n")[0].split())
+        assert f"| `tests/{path.name}` | {first} |" in text, path.name
