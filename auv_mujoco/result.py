@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from auv_mujoco import result_files
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.metrics import compute_metrics, out_of_plane_excursions
 from auv_mujoco.result_files import (
     BY_WIDTH,
@@ -56,6 +56,28 @@ class Result:
 
     def __post_init__(self):
         _check_shapes(self)
+
+    def __repr__(self) -> str:
+        """A few lines: what ran, its shape and its tracking (the arrays are attributes)."""
+        meta = self.metadata if isinstance(self.metadata, Mapping) else {}
+        n = int(np.shape(self.t)[0])
+        span = float(self.t[-1] - self.t[0]) if n > 1 else 0.0
+        what = ", ".join(f"{key}={meta[key]!r}" for key in ("controller", "engine")
+                         if key in meta)
+        lines = [f"Result({what + ', ' if what else ''}vehicle={self.vehicle.name!r},",
+                 f"       {span:g} s in {n} sample{'s' if n != 1 else ''}, "
+                 f"eta/nu/tau {n} x {self.dof}"]
+        try:
+            m = self.metrics()
+        except (AUVError, ValueError, FloatingPointError):
+            m = None  # a window or an array the metrics refuse: the shape says enough
+        if m is not None:
+            lines[-1] += ","
+            lines.append(f"       rms error x {_length(m['rms_e_x'])}, y {_length(m['rms_e_y'])};"
+                         f" final x {_length(m['final_e_x'])}, y {_length(m['final_e_y'])})")
+        else:
+            lines[-1] += ")"
+        return "\n".join(lines)
 
     @property
     def dof(self) -> int:
@@ -147,3 +169,14 @@ def _check_shapes(r: Result) -> None:
             why = f", as eta (dof {dof})" if name != "eta_d" else " (x_d, y_d, psi_d)"
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width}){why}")
+
+
+def _length(metres: float) -> str:
+    """A length [m] in the unit that reads best (0 as 0)."""
+    a = abs(metres)
+    if a == 0.0 or not np.isfinite(metres):
+        return f"{metres:g} m"
+    for scale, unit in ((1.0, "m"), (1e-2, "cm"), (1e-3, "mm"), (1e-6, "um")):
+        if a >= scale:
+            return f"{metres / scale:.3g} {unit}"
+    return f"{metres:.3g} m"

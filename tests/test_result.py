@@ -320,3 +320,17 @@ def test_bad_widths_name_the_field():
     with pytest.raises(ConfigError, match=r"Result\.eta="):
         Result(t=np.zeros(9), eta=np.zeros((8, 3)), nu=np.zeros((8, 3)),
                eta_d=np.zeros((8, 3)), tau=np.zeros((8, 3)))
+
+
+def test_repr_is_a_few_lines_naming_the_run_and_its_tracking():
+    from auv_mujoco import simulate
+
+    r = simulate("pd", duration=0.2, noise_std=0.0)
+    text = repr(r)
+    m = r.metrics()
+    assert text.startswith("Result(controller='pd', engine='analytic', vehicle='planar',\n")
+    assert len(text.splitlines()) == 3 and len(text) < 250
+    assert "0.2 s in 201 samples, eta/nu/tau 201 x 3," in text
+    assert f"rms error x {m['rms_e_x'] * 1e3:.3g} mm" in text or \
+        f"rms error x {m['rms_e_x'] * 1e6:.3g} um" in text or \
+        f"rms error x {m['rms_e_x'] * 1e2:.3g} cm" in text
