@@ -290,3 +290,13 @@ def test_one_seed_range_rule_stated_in_every_help_and_kept_by_the_parser():
     for parser in (sweep_parser(), tune_parser()):
         (action,) = [a for a in parser._actions if "--seeds" in a.option_strings]
         assert SEEDS_RULE in action.help
+
+
+def test_the_sweeps_default_output_is_under_runs_which_git_ignores():
+    from auv_mujoco.sweep.cli import DEFAULT_OUT, build_parser
+
+    assert DEFAULT_OUT.parts[0] == "runs"
+    ignored = (Path(__file__).resolve().parent.parent / ".gitignore").read_text().split()
+    assert "runs/" in ignored
+    (action,) = [a for a in build_parser()._actions if "--out" in a.option_strings]
+    assert str(DEFAULT_OUT) in action.help

@@ -344,3 +344,25 @@ def test_journal_flushes_finished_trials_in_the_background(tmp_path, monkeypatch
     journal.sync()  # a worker ending: flushed now, not in 60 s
     assert calls[-1] == "MainThread" and len(calls) == 3
     assert len(list(LocalJournal(tmp_path / "s.journal").read_logs(0))) == 4
+
+
+def test_the_default_out_is_a_new_directory_each_time_like_the_main_jobs(tmp_path, monkeypatch,
+                                                                          capsys):
+    """Two studies without --out never replace each other's report; --report-only without
+    --out or --storage is refused before anything is made."""
+    monkeypatch.chdir(tmp_path)
+    args = ["--trials", "1", "--duration", "0.2", "--no-confirm", "--no-progress",
+            "--workers", "0"]
+    assert main([*args, "--family", "pd"]) == 0
+    assert main([*args, "--family", "fsmc"]) == 0
+    made = sorted((tmp_path / "runs").iterdir())
+    assert len(made) == 2 and all(d.name.startswith("tune-") for d in made)
+    assert all((d / "report.html").is_file() and (d / "study.db").is_file() for d in made)
+    out = capsys.readouterr().out
+    assert f"report: {Path('runs') / made[0].name / 'report.html'}" in out
+    capsys.readouterr()
+    assert main(["--report-only"]) == 2
+    assert capsys.readouterr().err == (
+        "error: --report-only=True is invalid: expected --out DIR (or --storage URL) naming "
+        "the study to report: without them the job makes a new, empty directory\n")
+    assert len(list((tmp_path / "runs").iterdir())) == 2

@@ -48,7 +48,7 @@ from auv_mujoco.sweep.summary import aggregate, summary_rows, write_summary
 
 __all__ = ["build_parser", "main", "spec_from_args"]
 
-DEFAULT_OUT = Path("sweep_out")
+DEFAULT_OUT = Path("runs/sweep")  # under runs/, which git ignores; resumed run by run
 MAX_RUNS = 1_000_000  # runs in one sweep: more would fill memory before the first run
 
 EPILOG = f"""\

@@ -24,8 +24,11 @@ Examples::
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
+import time
+from pathlib import Path
 
 from auv_mujoco.clitools import CommandParser, parse_float, read_toml
 from auv_mujoco.errors import AUVError, ConfigError
@@ -62,7 +65,8 @@ given on the command line override the file.
 exit status: 0 the study holds its total; 1 it failed while running (storage lost,
 a worker died, an output could not be written); 2 bad input (nothing was run);
 3 done, but stdout or stderr failed (full, a closed pipe: one line on stderr names it);
-130/143 interrupted (finished trials are kept: rerun the same command to continue)."""
+130/143 interrupted (finished trials are kept: rerun with the --out it names to
+continue)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -90,7 +94,9 @@ def build_parser() -> argparse.ArgumentParser:
         "postgresql://...) or journal:PATH (a local journal file, the fastest on one "
         "machine) (default sqlite:///OUT/study.db)")
     add("--study", metavar="NAME", help="study name in the storage (default: the family)")
-    add("--out", type=path_text, help=f"output directory (default {D.out})")
+    add("--out", type=path_text, help="output directory, and its study.db unless --storage "
+        "is given (default: a new runs/tune-<timestamp>, like the main job's; give --out "
+        "to continue a study)")
     add("--engine", help=f"analytic or mujoco (default {D.engine})")
     add("--duration", type=number("float", 0.0, strict=True),
         help=f"simulated time per run [s] (default {D.duration:g})")
@@ -190,7 +196,28 @@ def spec_from_args(args) -> TuneSpec:
                                  for t in args.perturb)
     if args.no_confirm:
         kwargs["confirm"] = False
+    args.default_out = "out" not in kwargs  # neither --out nor the file's [tune] out
     return TuneSpec(**kwargs)
+
+
+def _check_report_only(spec: TuneSpec, args) -> None:
+    """``--report-only`` needs the study to report: ``--out`` or ``--storage``."""
+    if args.report_only and spec.storage is None and getattr(args, "default_out", False):
+        raise ConfigError("--report-only", True, "--out DIR (or --storage URL) naming the "
+                          "study to report: without them the job makes a new, empty "
+                          "directory")
+
+
+def _with_new_out(spec: TuneSpec, args) -> TuneSpec:
+    """With no ``--out``, a new ``runs/tune-<timestamp>`` (made once every check has
+    passed): a second study never replaces the first one's report."""
+    if not getattr(args, "default_out", False):
+        return spec
+    from auv_mujoco.outputs import new_default_directory
+
+    out = new_default_directory(Path("runs"), "tune-" + time.strftime("%Y%m%d-%H%M%S"))
+    args.out = str(out)
+    return dataclasses.replace(spec, out=out)
 
 
 @guarded_command
@@ -204,7 +231,8 @@ def main(argv: list[str] | None = None) -> int:
         try:
             return _tune(args)
         except KeyboardInterrupt:
-            print("interrupted: finished trials are kept; rerun the same command to "
+            print("interrupted: finished trials are kept; rerun with --out "
+                  f"{getattr(args, 'out', None) or TuneSpec().out} to "
                   "continue the study", file=sys.stderr)
             return watch.status
 
@@ -234,11 +262,13 @@ def _tune(args) -> int:
 
     try:
         spec = spec_from_args(args)
+        _check_report_only(spec, args)
         if spec.storage is not None and not _new_file_in_out(spec):
             # identified before --out is created (a file in the --out a new job creates
             # cannot exist yet: it is opened once --out is there)
             with quiet_optuna(), storage_errors(spec.storage_url):
                 open_storage(spec.storage_url)
+        spec = _with_new_out(spec, args)
         lock = claim_directory(spec.out, "--out", reuse=True)
     except (AUVError, OSError) as exc:
         return _error(exc, 2)
