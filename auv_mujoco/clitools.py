@@ -15,8 +15,8 @@ import tomllib
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.versions import package_version
 
-__all__ = ["MAX_CONFIG_BYTES", "CommandParser", "comma_list", "number", "parse_float", "parse_int",
-           "read_config_text", "read_toml"]
+__all__ = ["HELP_WIDTH", "MAX_CONFIG_BYTES", "CommandParser", "comma_list", "number",
+           "parse_float", "parse_int", "read_config_text", "read_toml", "terminal_text"]
 
 MAX_CONFIG_BYTES = 1 << 20  # 1 MiB: a valid configuration file is a few kB
 _INT = re.compile(r"[+-]?[0-9]+\Z", re.ASCII)
@@ -84,13 +84,36 @@ def read_toml(path, option: str = "--config") -> dict:
 _LONG_QUOTED = re.compile(r"'([^'\n]{60})[^'\n]{20,}'")
 
 
+HELP_WIDTH = 88
+
+
+def terminal_text(doc: str | None) -> str | None:
+    """A module docstring as a help text: no reST markup (double backticks, ``::``), and
+    each prose paragraph wrapped whole to :data:`HELP_WIDTH` columns (indented blocks,
+    the examples, kept as written)."""
+    if doc is None:
+        return None
+    import textwrap
+
+    doc = doc.replace("``", "").replace("::\n", ":\n")
+    out = []
+    for block in doc.strip("\n").split("\n\n"):
+        lines = block.split("\n")
+        if any(line.startswith(" ") for line in lines):
+            out.append(block)
+        else:
+            out.append(textwrap.fill(" ".join(lines), HELP_WIDTH,
+                                     break_long_words=False, break_on_hyphens=False))
+    return "\n\n".join(out)
+
+
 class CommandParser(argparse.ArgumentParser):
     """argparse with a usage error as one line on stderr (exit status 2, no usage
     block), a long value echoed shortened, raw description formatting and
     ``--version``."""
 
     def __init__(self, prog: str, description: str, epilog: str | None = None):
-        super().__init__(prog=prog, description=description, epilog=epilog,
+        super().__init__(prog=prog, description=terminal_text(description), epilog=epilog,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
         self.add_argument("--version", action="version",
                           version=f"auv_mujoco {package_version()}")

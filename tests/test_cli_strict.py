@@ -191,3 +191,23 @@ def test_policy_refuses_model_fields_no_model_reads(env):
         ControllerPolicy(env, "hybrid", params=AUVParams(Z_w=-1.))
     policy = ControllerPolicy(env, "hybrid", params=AUVParams(mass=200.))  # Table 1: read
     assert policy.controller.params.mass == 200.
+
+
+@pytest.mark.parametrize("module", ["auv_mujoco.run.cli", "auv_mujoco.sweep.cli",
+                                    "auv_mujoco.tune.cli"])
+def test_help_reads_as_text_not_docstring_markup(module):
+    """No reST markup in a help text, and no prose line broken before the width (a sentence
+    broken mid-line)."""
+    import importlib
+
+    from auv_mujoco.clitools import HELP_WIDTH
+
+    text = importlib.import_module(module).build_parser().format_help()
+    assert "``" not in text and "::" not in text
+    description = text.split("\n\n", 1)[1].split("\noptions:", 1)[0]
+    for paragraph in description.split("\n\n"):
+        lines = [line for line in paragraph.split("\n") if line]
+        if any(line.startswith(" ") for line in lines):
+            continue  # an example block, kept as written
+        for line, following in zip(lines, lines[1:]):
+            assert len(line) + 1 + len(following.split()[0]) > HELP_WIDTH, (line, following)

@@ -4,9 +4,9 @@ Each trial draws the gains of one controller family, simulates the scenario(s) a
 measures three objectives, all minimised: tracking (RMS |e| after the transient [m]),
 chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
 Optuna storage (a SQLite file by default, OUT/study.db; any Optuna RDB URL, or
-journal:PATH, the fastest on one machine): --trials is the study's total, so rerunning the
-same command continues a stopped or killed study to exactly that many finished trials,
-recomputing nothing. --workers
+journal:PATH, the fastest on one machine): --trials is the study's total, so rerunning with
+the same --out continues a stopped or killed study to exactly that many finished trials,
+recomputing nothing (without --out each job makes a new runs/tune-<timestamp>). --workers
 processes share the storage; several machines can run the same command against one
 server database (--storage postgresql://..., each machine with its own --seed). At the
 end OUT holds the Pareto set (pareto.csv, pareto.parquet), every trial (trials.csv,
