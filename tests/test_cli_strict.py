@@ -209,5 +209,5 @@ def test_help_reads_as_text_not_docstring_markup(module):
         lines = [line for line in paragraph.split("\n") if line]
         if any(line.startswith(" ") for line in lines):
             continue  # an example block, kept as written
-        for line, following in zip(lines, lines[1:]):
+        for line, following in zip(lines, lines[1:], strict=False):
             assert len(line) + 1 + len(following.split()[0]) > HELP_WIDTH, (line, following)
