@@ -26,3 +26,18 @@ def pytest_configure(config):
     given = getattr(config, "workerinput", None) and config.option.basetemp
     if given and Path(given).parent.parent.name.startswith("pytest-of-"):
         config.option.basetemp = None  # xdist's default, not a --basetemp of the user's
+
+
+# The files that take longest (a cold run on 2 cores, longest first): they start first,
+# so the two processes finish together instead of one running the last long file alone.
+# The other files follow in their usual order.
+LONGEST_FIRST = ("test_six_dof.py", "test_workers.py", "test_docs.py", "test_first_run.py",
+                 "test_tune.py", "test_six_dof_study.py", "test_faults.py", "test_run_cli.py",
+                 "test_figures.py", "test_compiled_mujoco.py", "test_run_checks.py",
+                 "test_fuzz.py", "test_result_integrity.py", "test_tune_integrity.py",
+                 "test_mujoco_engine.py")
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable
