@@ -295,7 +295,7 @@ def _tune(args) -> int:
 
 
 def _print_summary(spec: TuneSpec, summary: dict, run) -> None:
-    print(f"study {spec.study_name!r} ({spec.storage_url}): {summary['finished']} finished "
+    print(f"study {spec.study_name!r} ({spec.storage_shown}): {summary['finished']} finished "
           f"trials ({summary['failed']} failed), Pareto set {summary['front_size']}")
     if run is not None and run.run:
         print(f"this run: {run.run} trials in {run.wall_s:.1f} s on {spec.workers} "

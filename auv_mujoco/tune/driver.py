@@ -6,9 +6,9 @@ storage. Before each trial it takes the claim lock, counts the study's trials (s
 :func:`auv_mujoco.tune.storage.counted`) and either stops (the total is reached) or
 asks Optuna for the next trial, releasing the lock once the trial exists: however many
 workers run, the study never passes ``trials``. Many machines can run the same command
-against one server database; each machine's lock is its own, so there give each
-machine its own ``--seed`` and expect the count to be exact per machine, not across
-them.
+against one PostgreSQL database, whose advisory lock is the claim lock of every machine
+(:class:`~.storage.ServerLock`), so the count is exact across them; give each machine
+its own ``--seed``. (On another server database the lock is per machine.)
 
 A rerun continues the study: finished trials are kept, never recomputed; a trial left
 running by a killed process is failed once its heartbeat is ``GRACE_S`` old (on a
@@ -109,7 +109,7 @@ def load_or_create(spec: TuneSpec, storage):
     for key in mine:
         if stored.get(key) != mine[key]:
             raise ConfigError(f"--{key.replace('_', '-')}", mine[key],
-                              f"the value study {spec.study_name!r} in {spec.storage_url} was "
+                              f"the value study {spec.study_name!r} in {spec.storage_shown} was "
                               f"made with ({stored.get(key)!r}): rerun with it, or choose "
                               "another --study or --storage")
     return study
@@ -123,13 +123,13 @@ def stored_study(spec: TuneSpec):
 
     path = sqlite_path(spec.storage_url) or journal_path(spec.storage_url)
     if path is not None and not path.is_file():
-        raise ConfigError("--storage", spec.storage_url, f"an existing study storage "
+        raise ConfigError("--storage", spec.storage_shown, f"an existing study storage "
                           f"(--report-only reads one; {path} does not exist)")
     storage = open_storage(spec.storage_url)
     names = [s.study_name for s in optuna.get_all_study_summaries(storage,
                                                                   include_best_trial=False)]
     if spec.study_name not in names:
-        raise ConfigError("--study", spec.study_name, f"a study in {spec.storage_url} "
+        raise ConfigError("--study", spec.study_name, f"a study in {spec.storage_shown} "
                           f"(it holds {', '.join(map(repr, names)) or 'none'})")
     return load_or_create(spec, storage)
 

@@ -133,7 +133,7 @@ def write_outputs(study, spec: TuneSpec, out: Path | None = None) -> dict:
     captions = {"front.png": "Pareto front, paper's gains (star) and the baselines",
                 "hypervolume.png": "Hypervolume of the front over trials"}
     figures = [(p, captions[p.name]) for p in paths]
-    summary = {"study": spec.study_name, "storage": spec.storage_url, "family": spec.family,
+    summary = {"study": spec.study_name, "storage": spec.storage_shown, "family": spec.family,
                "finished": len(trials), "failed": sum(r["state"] == "fail" for r in trials),
                "front_size": len(rows), "objectives": names, "baselines": base,
                "paper": PAPER_BASELINE[spec.family], "verdict": v,

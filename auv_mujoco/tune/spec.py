@@ -184,6 +184,13 @@ class TuneSpec:
         return "sqlite:///" + str(self.out / "study.db")
 
     @property
+    def storage_shown(self) -> str:
+        """:attr:`storage_url` as every message and output names it: a password masked."""
+        from auv_mujoco.tune.masking import masked
+
+        return masked(self.storage_url)
+
+    @property
     def study_name(self) -> str:
         return self.study or self.family
 
@@ -207,5 +214,5 @@ class TuneSpec:
         out = self.definition()
         out.update({k: getattr(self, k) for k in ("sampler", "seed", "population", "trials",
                                                    "workers", "confirm")})
-        out.update(storage=self.storage_url, study=self.study_name, out=str(self.out))
+        out.update(storage=self.storage_shown, study=self.study_name, out=str(self.out))
         return out

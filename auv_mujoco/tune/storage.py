@@ -30,17 +30,20 @@ is a :class:`StorageError` (:func:`storage_errors`); the trials finished before 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import sqlite3
+import time
 import warnings
 from pathlib import Path
 
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.tune.journal import JOURNAL_START, journal_path, open_journal
+from auv_mujoco.tune.masking import masked, scrubbed
 
-__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "StorageError",
-           "check_storage_file", "counted", "fail_and_requeue", "finished", "may_ask",
-           "open_storage", "sqlite_path", "storage_errors"]
+__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "ServerLock",
+           "StorageError", "check_storage_file", "counted", "fail_and_requeue", "finished",
+           "may_ask", "open_storage", "sqlite_path", "storage_errors"]
 
 HEARTBEAT_S = 1
 GRACE_S = 4
@@ -84,7 +87,8 @@ def storage_errors(url: str):
             cause = cause.__cause__ or cause.__context__
         if cause is None:
             raise
-        raise StorageError(f"the storage {url} failed: {_reason(cause)}; the finished "
+        raise StorageError(f"the storage {masked(url)} failed: "
+                           f"{scrubbed(_reason(cause), url)}; the finished "
                            "trials are kept: fix the cause (e.g. free disk space) and rerun "
                            "the same command to continue") from None
 
@@ -205,14 +209,31 @@ def open_storage(url: str, *, heartbeat: bool = True, check: bool = True):
             if heartbeat:
                 kwargs.update(heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
                               heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback())
-            return _rdb_class()(url, **kwargs)
+            return _created(url, kwargs)
     except ImportError as exc:
-        raise ConfigError("--storage", url, f"a URL whose database driver is installed "
-                          f"({exc.name or exc})") from None
+        raise ConfigError("--storage", masked(url), "a URL whose database driver is "
+                          f"installed ({scrubbed(str(exc.name or exc), url)})") from None
     except Exception as exc:  # SQLAlchemy: malformed URL, refused connection, bad file
-        reason = " ".join(str(exc).split("\n")[0].split())[:160]
-        raise ConfigError("--storage", url, f"a reachable Optuna RDB URL "
+        reason = scrubbed(" ".join(str(exc).split("\n")[0].split())[:160], url)
+        raise ConfigError("--storage", masked(url), f"a reachable Optuna RDB URL "
                           f"({type(exc).__name__}: {reason})") from None
+
+
+def _created(url: str, kwargs: dict, attempts: int = 5):
+    """The RDB storage of ``url``. Machines that start together on a new database race
+    to create Optuna's tables: the losers' ``CREATE`` fails on the winner's tables
+    (PostgreSQL: a unique violation in its catalogue), so they open it again once it
+    is there."""
+    from sqlalchemy.exc import IntegrityError, ProgrammingError
+
+    for attempt in range(attempts):
+        try:
+            return _rdb_class()(url, **kwargs)
+        except (IntegrityError, ProgrammingError):
+            if attempt == attempts - 1 or sqlite_path(url) is not None:
+                raise
+            time.sleep(0.2 * (attempt + 1))
+    raise AssertionError("unreachable")
 
 
 def fail_and_requeue(study, trial_id: int) -> bool:
@@ -306,7 +327,57 @@ class ClaimLock:
         return self._depth > 0
 
     @classmethod
-    def for_storage(cls, url: str, out: Path) -> ClaimLock:
+    def for_storage(cls, url: str, out: Path) -> ClaimLock | ServerLock:
+        """The lock every process claiming trials in ``url`` takes: beside a storage file,
+        in a PostgreSQL database itself (every machine takes the same one), else in
+        ``out`` (one machine's processes)."""
+        if isinstance(url, str) and url.startswith("postgresql"):
+            return ServerLock(url)
         path = sqlite_path(url) or journal_path(url)
         return cls(Path(str(path) + ".claim") if path is not None else out / ".study.claim")
+
+
+class ServerLock:
+    """The claim lock of a PostgreSQL storage: a session-level advisory lock
+    (``pg_advisory_lock``) of the database, held on a connection of its own, so the
+    processes of every machine sharing the database take turns (re-entrant like
+    :class:`ClaimLock`; closing the connection drops it, also when a process dies)."""
+
+    KEY = int.from_bytes(hashlib.sha256(b"auv_mujoco.tune claim").digest()[:8], "big",
+                         signed=True)
+
+    def __init__(self, url: str):
+        self.url = url
+        self._engine = None
+        self._connection = None
+        self._depth = 0
+
+    def acquire(self) -> None:
+        if self._depth == 0:
+            from sqlalchemy import create_engine, text
+            from sqlalchemy.pool import NullPool
+
+            if self._engine is None:
+                self._engine = create_engine(self.url, poolclass=NullPool)
+            connection = self._engine.connect()
+            try:
+                connection.execute(text("SELECT pg_advisory_lock(:key)"), {"key": self.KEY})
+            except BaseException:
+                connection.close()
+                raise
+            self._connection = connection
+        self._depth += 1
+
+    def release(self) -> None:
+        if self._depth == 0:
+            return
+        self._depth -= 1
+        if self._depth == 0 and self._connection is not None:
+            with contextlib.suppress(Exception):
+                self._connection.close()  # the session ends: its advisory lock goes
+            self._connection = None
+
+    @property
+    def held(self) -> bool:
+        return self._depth > 0
 
