@@ -268,3 +268,15 @@ def test_partial_study_describes_only_its_runs(tmp_path):
     best = verdicts["The proposed law performs best (tracks better than FSMC)"]
     assert best.reason == ("needs FSMC runs at the paper's sigma, which this study does not "
                            "have (it ran: hybrid)")
+
+
+def test_a_numerical_zero_excursion_prints_as_0():
+    """A run that cannot leave the plane reaches depths and angles of round-off (~1e-30):
+    shown as 0, anything above the floor as the number."""
+    from auv_mujoco.report.tables import ROUND_OFF, fmt_excursion
+
+    assert fmt_excursion("max_abs_z", 1.6e-30) == "0"
+    assert fmt_excursion("max_abs_roll_deg", -3e-31) == "0"
+    assert fmt_excursion("max_abs_pitch_deg", 2.5e-3) == "0.0025"
+    assert fmt_excursion("max_abs_z", 2 * ROUND_OFF["max_abs_z"]) == "2e-12"
+    assert fmt_excursion("rms_ratio", 1e-30) == "1e-30"  # not an excursion: as it is

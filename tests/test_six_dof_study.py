@@ -11,7 +11,7 @@ from auv_mujoco import RenderError, simulate
 from auv_mujoco.render import RenderSettings, VideoRenderer
 from auv_mujoco.render import backend as backend_module
 from auv_mujoco.report.six_dof import SIX_DOF_COLUMNS
-from auv_mujoco.report.tables import fmt
+from auv_mujoco.report.tables import fmt_excursion
 from auv_mujoco.run import build_parser, main
 from auv_mujoco.run.plan import plan_study
 from auv_mujoco.studies.six_dof import CASES, AdequacyThresholds, adequacy, measure
@@ -112,7 +112,7 @@ def test_report_numbers_equal_saved_metrics(six_dir):
         planar = json.loads((six_dir / ref / "metrics.json").read_text())
         label = f"mujoco-hybrid-{case.role}"
         m = measure(planar, json.loads((six_dir / label / "metrics.json").read_text()))
-        cells = [label, case.description, *(fmt(m[k]) for k, _ in SIX_DOF_COLUMNS)]
+        cells = [label, case.description, *(fmt_excursion(k, m[k]) for k, _ in SIX_DOF_COLUMNS)]
         line = "| " + " | ".join(cells) + " |"
         assert line in md
         rows.append((label, m))

@@ -4,7 +4,7 @@ model, and the out-of-plane parameters with their rules."""
 from __future__ import annotations
 
 from auv_mujoco.params import OUT_OF_PLANE, AUVParams
-from auv_mujoco.report.tables import Table, fmt
+from auv_mujoco.report.tables import Table, fmt, fmt_excursion
 from auv_mujoco.studies.six_dof import (
     AdequacyThresholds,
     adequacy,
@@ -32,12 +32,14 @@ SIX_DOF_COLUMNS = (
 
 
 def six_dof_table(study: Study) -> Table:
-    rows = tuple((spec.label, case.description, *(fmt(m[k]) for k, _ in SIX_DOF_COLUMNS))
+    rows = tuple((spec.label, case.description,
+                  *(fmt_excursion(k, m[k]) for k, _ in SIX_DOF_COLUMNS))
                  for case, spec, m in six_dof_rows(study))
     return Table("Each 6-DOF run against the planar run of the same controller and engine "
                  "in the same water (metrics.json of both)",
                  ("run", "case", *(t for _, t in SIX_DOF_COLUMNS)),
-                 rows, "e = eta_d - eta on (x, y) [m]; z, roll and pitch over the whole run.")
+                 rows, "e = eta_d - eta on (x, y) [m]; z, roll and pitch over the whole run "
+                 "(0: below round-off, the run stayed in the plane).")
 
 
 def out_of_plane_table(params: AUVParams | None = None) -> Table:

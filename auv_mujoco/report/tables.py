@@ -54,6 +54,19 @@ def fmt(x) -> str:
     return f"{x:.4g}"
 
 
+# Below these an out-of-plane excursion is round-off of a motion that stays in the plane
+# (depth [m], roll and pitch [deg]; the 6-DOF runs that cannot leave it reach ~1e-30).
+ROUND_OFF = {"max_abs_z": 1e-12, "max_abs_roll_deg": 1e-10, "max_abs_pitch_deg": 1e-10}
+
+
+def fmt_excursion(key: str, x) -> str:
+    """:func:`fmt`, with an excursion below its :data:`ROUND_OFF` floor shown as 0."""
+    floor = ROUND_OFF.get(key)
+    if floor is not None and isinstance(x, (int, float)) and abs(x) < floor:
+        return "0"
+    return fmt(x)
+
+
 def metrics_table(study: Study) -> Table:
     rows = tuple((s.label, *(fmt(m[k]) for k in METRIC_COLUMNS))
                  for s, m in zip(study.specs, study.metrics, strict=True))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from auv_mujoco.metrics import rms_error_norm
 from auv_mujoco.report import audit
+from auv_mujoco.report.tables import fmt_excursion
 from auv_mujoco.studies.six_dof import adequacy, six_dof_rows
 from auv_mujoco.study import Study
 
@@ -35,9 +36,10 @@ def summary_lines(study: Study, job, paths: dict[str, Path], videos) -> list[str
         lines += ["", "the plane released (6-DOF, against the planar run):",
                   f"  {'run':28s} {'max|z| [m]':>11s} {'max|roll| [deg]':>16s} "
                   f"{'max|pitch| [deg]':>17s} {'RMS ratio':>10s} {'max err diff [m]':>17s}"]
-        lines += [f"  {s.label:28s} {m['max_abs_z']:11.4g} {m['max_abs_roll_deg']:16.4g} "
-                  f"{m['max_abs_pitch_deg']:17.4g} {m['rms_ratio']:10.4g} "
-                  f"{m['max_error_diff']:17.4g}" for _, s, m in rows]
+        lines += [f"  {s.label:28s} {fmt_excursion('max_abs_z', m['max_abs_z']):>11s} "
+                  f"{fmt_excursion('max_abs_roll_deg', m['max_abs_roll_deg']):>16s} "
+                  f"{fmt_excursion('max_abs_pitch_deg', m['max_abs_pitch_deg']):>17s} "
+                  f"{m['rms_ratio']:10.4g} {m['max_error_diff']:17.4g}" for _, s, m in rows]
         verdict = adequacy([(s.label, m) for _, s, m in rows])
         lines.append(f"  the planar model is {verdict.verdict} for these controllers "
                      f"({verdict.thresholds.text()})")
