@@ -14,7 +14,7 @@ from auv_mujoco.report.six_dof import SIX_DOF_COLUMNS
 from auv_mujoco.report.tables import fmt_excursion
 from auv_mujoco.run import build_parser, main
 from auv_mujoco.run.plan import plan_study
-from auv_mujoco.studies.six_dof import CASES, AdequacyThresholds, adequacy, measure
+from auv_mujoco.studies.six_dof import CASES, AdequacyThresholds, adequacy, measure, six_dof_rows
 
 
 def _row(**changes):
@@ -149,3 +149,28 @@ def test_six_dof_video_renders(tmp_path):
     frames = np.stack([np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in gen])
     assert frames.shape == (6, 64, 64, 3)
     assert frames[0].std() > 5.0
+
+
+def test_the_terminal_verdict_names_each_failing_case_and_by_how_much(six_dir):
+    """The summary's verdict line is followed by one line per broken threshold, as the
+    verdict lists them (a looser and a stricter threshold set on the same runs)."""
+    from auv_mujoco.run.summary import six_dof_lines
+    from auv_mujoco.study import RunSpec, Study
+
+    runs = json.loads((six_dir / "study.json").read_text())["runs"]
+    specs = [RunSpec(r["controller"], r["engine"], r["noise_std"], r["role"],
+                     tuple(r["options"].items())) for r in runs]
+    folders = [six_dir / r["label"] for r in runs]
+    study = Study(specs, [], metrics=[json.loads((d / "metrics.json").read_text())
+                                      for d in folders],
+                  steady=[json.loads((d / "steady_metrics.json").read_text())
+                          for d in folders])
+    loose = AdequacyThresholds(max_z_m=1e9, max_tilt_deg=1e9, max_rms_change=1e9)
+    strict = AdequacyThresholds(max_z_m=1e-300, max_tilt_deg=1e-300)
+    for thresholds in (loose, strict):
+        lines = six_dof_lines(study, thresholds)
+        verdict = adequacy([(s.label, m) for _, s, m in six_dof_rows(study)], thresholds)
+        failed = [line.strip() for line in lines if line.strip().startswith("failed: ")]
+        assert failed == [f"failed: {f}" for f in verdict.failures]
+        assert bool(failed) == (thresholds is strict)
+    assert any("max |z|" in f and ">= 1e-300 m" in f for f in failed)
