@@ -280,3 +280,19 @@ def test_a_numerical_zero_excursion_prints_as_0():
     assert fmt_excursion("max_abs_pitch_deg", 2.5e-3) == "0.0025"
     assert fmt_excursion("max_abs_z", 2 * ROUND_OFF["max_abs_z"]) == "2e-12"
     assert fmt_excursion("rms_ratio", 1e-30) == "1e-30"  # not an excursion: as it is
+
+
+def test_a_skipped_section_says_so_and_what_it_needs(tmp_path):
+    from auv_mujoco import simulate
+    from auv_mujoco.report import AuditThresholds, audit
+    from auv_mujoco.report.build import SKIPPED, build_blocks
+    from auv_mujoco.report.document import to_markdown
+    from auv_mujoco.study import RunSpec, Study
+
+    study = Study([RunSpec("pd")], [simulate("pd", duration=0.5)])
+    md = to_markdown(build_blocks(study, {}, [], AuditThresholds(), audit(study), {}), tmp_path)
+    for heading in ("Ours against the paper", "Engines", "Disturbance", "Figures", "Videos"):
+        section = md.split(f"## {heading}\n", 1)[1].split("\n## ", 1)[0]
+        assert section.strip() == f"Skipped in this study: {SKIPPED[heading]}.", heading
+    six = md.split("## The plane released (6-DOF)\n", 1)[1].split("\n## ", 1)[0]
+    assert six.strip().startswith("Skipped in this study: it runs the paper's laws")

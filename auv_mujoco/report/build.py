@@ -13,6 +13,7 @@ from auv_mujoco.report.html import to_html
 from auv_mujoco.report.readings import readings_table, scenario_table
 from auv_mujoco.report.six_dof import six_dof_blocks
 from auv_mujoco.report.tables import (
+    Table,
     chattering_table,
     claims_table,
     cross_validation_table,
@@ -92,6 +93,30 @@ def _nonempty(*tables):
     return [t for t in tables if t.rows]
 
 
+# A section's heading and what it needs, said in its place when the study lacks it.
+SKIPPED = {
+    "Ours against the paper": "it compares the FSMC and hybrid runs of the paper's "
+                              "scenario with Fig. 5; run both controllers",
+    "Engines": "it compares one controller on the analytic and the MuJoCo engine (and "
+               "MuJoCo's fluid model); run both engines (--engine analytic,mujoco)",
+    "Disturbance": "it compares the noise run with the sigma = 0 run; run FSMC or hybrid "
+                   "with --noise-run SIGMA above 0",
+    "Figures": "none were drawn (--no-figures)",
+    "Videos": "none were rendered (--no-video)",
+}
+
+
+def _section(heading: str, *blocks) -> list:
+    """``heading`` and its non-empty blocks, or the heading and a line saying the
+    section is skipped and what it needs (:data:`SKIPPED`)."""
+    tables = [b for b in blocks if isinstance(b, Table)]
+    kept = [b for b in blocks if not isinstance(b, Table) or b.rows]
+    has_content = any(t.rows for t in tables) if tables else bool(kept)
+    if has_content:
+        return [Heading(heading), *kept]
+    return [Heading(heading), Text(f"Skipped in this study: {SKIPPED[heading]}.")]
+
+
 def build_blocks(study: Study, figures: dict[str, list[Path]], videos: list[tuple[Path, str]],
                  thresholds: AuditThresholds, verdicts: list[Verdict],
                  timings: dict[str, float],
@@ -106,21 +131,16 @@ def build_blocks(study: Study, figures: dict[str, list[Path]], videos: list[tupl
         Heading("auv_mujoco study report", 1),
         Text(introduction(study)),
         Heading("Scenario and readings"), scenario_table(study), readings_table(study),
-        Heading("Ours against the paper"), *_nonempty(fig5_table(study)),
-        *(Text(paragraph) for paragraph in why),
-        *_nonempty(fig5_readings_table(readings)),
+        *_section("Ours against the paper", fig5_table(study),
+                  *(Text(paragraph) for paragraph in why), fig5_readings_table(readings)),
         Heading("Runs"), metrics_table(study), chattering_table(study),
-        Heading("Engines"), *_nonempty(cross_validation_table(study), fluid_table(study)),
-        Heading("Disturbance"), *_nonempty(noise_table(study)),
+        *_section("Engines", cross_validation_table(study), fluid_table(study)),
+        *_section("Disturbance", noise_table(study)),
         *six_dof_blocks(study),
+        *_section("Figures", *(Figure(paths[0], figure_caption(name, study))
+                               for name, paths in figures.items())),
+        *_section("Videos", *(Video(path, caption) for path, caption in videos)),
     ]
-    if figures:
-        blocks.append(Heading("Figures"))
-        blocks += [Figure(paths[0], figure_caption(name, study))
-                   for name, paths in figures.items()]
-    if videos:
-        blocks.append(Heading("Videos"))
-        blocks += [Video(path, caption) for path, caption in videos]
     if timings:
         blocks.append(Text("Wall time: " + ", ".join(f"{k} {v:.1f} s"
                                                       for k, v in timings.items()) + "."))

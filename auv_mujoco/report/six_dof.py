@@ -73,12 +73,16 @@ def current_effect(study: Study) -> list:
 
 
 def six_dof_blocks(study: Study, thresholds: AdequacyThresholds | None = None) -> list:
-    """The section's blocks, or none when the study has no 6-DOF run."""
+    """The section's blocks; without a 6-DOF run, its heading and a line saying it is
+    skipped and what it needs."""
     from auv_mujoco.report.document import Heading, Text
 
     rows = six_dof_rows(study)
     if not rows:
-        return []
+        return [Heading(HEADING),
+                Text("Skipped in this study: it runs the paper's laws on the vehicle free "
+                     "in six degrees of freedom against their planar runs; run with "
+                     "MuJoCo in --engine (or --dof 6).")]
     th = thresholds or AdequacyThresholds()
     verdict = adequacy([(spec.label, m) for _, spec, m in rows], th)
     controllers = ", ".join(dict.fromkeys(spec.controller for _, spec, _ in rows))
