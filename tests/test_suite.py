@@ -450,3 +450,24 @@ def test_interleaved_environments_do_not_share_hydrodynamic_state():
     together = episode([_load("track_noise", seed=1), _load("track_circle", seed=1)])
     for a, b in zip(alone, together, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_the_scene_draws_the_paper_path_only_for_the_tasks_that_follow_it():
+    """The scenes' site reference_path is the paper's segment: drawn for the tasks on the
+    paper's reference, hidden for the circle and the station (after every reset)."""
+    import mujoco
+
+    from auv_mujoco import suite as auv_suite
+    from auv_mujoco.suite.common import PAPER_PATH_SITE
+
+    drawn = {}
+    for task in ("track_lissajous", "track_noise", "track_circle", "station_keep",
+                 "depth_track"):
+        env = auv_suite.load(task, task_kwargs={"random": 0})
+        env.reset()
+        model = env.physics.model.ptr
+        site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, PAPER_PATH_SITE)
+        drawn[task] = float(model.site_rgba[site, 3])
+        env.close()
+    assert drawn == {"track_lissajous": 1.0, "track_noise": 1.0, "track_circle": 0.0,
+                     "station_keep": 0.0, "depth_track": 1.0}

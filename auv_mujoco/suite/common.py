@@ -39,7 +39,7 @@ from auv_mujoco.errors import ClosedError, DivergenceError
 from auv_mujoco.mujoco import PassiveForces, VehicleIds, capi
 from auv_mujoco.mujoco.free import FreeIds
 from auv_mujoco.mujoco.hydrodynamics import DISTURBANCE
-from auv_mujoco.reference import Reference
+from auv_mujoco.reference import Reference, SineReference
 from auv_mujoco.suite.actions import check_action, thrust_limits
 from auv_mujoco.suite.options import CONTROL_TIMESTEP, PHYSICS_TIMESTEP, episode_steps
 from auv_mujoco.vehicles import PLANAR, Vehicle
@@ -128,6 +128,7 @@ class Table1Terms:
 
 
 _TARGET = "target"  # mocap body of the scenes (models/world.xml) marking the reference
+PAPER_PATH_SITE = "reference_path"  # the scenes' drawn paper path (models/world.xml)
 
 
 class PassivePhysics(mujoco.Physics):
@@ -230,6 +231,13 @@ class PassivePhysics(mujoco.Physics):
         if self._mocap >= 0:
             self.data.mocap_pos[self._mocap, :2] = eta_d[:2]
 
+    def show_reference_path(self, visible: bool) -> None:
+        """Draw or hide the scene's site ``reference_path``, the paper's segment from
+        (-8, -10) to (8, 10) m (visual only): a task following another path hides it."""
+        site = mj.mj_name2id(self.model.ptr, mj.mjtObj.mjOBJ_SITE, PAPER_PATH_SITE)
+        if site >= 0:  # MuJoCo's default rgba draws the site's material; alpha 0 nothing
+            self.model.site_rgba[site] = (0.5, 0.5, 0.5, 1.0 if visible else 0.0)
+
 
 class AUVTask(base.Task):
     """Shared by the AUV tasks: the normalised action, the marker, the episode start.
@@ -265,7 +273,9 @@ class AUVTask(base.Task):
         physics.move_target(self.reference(physics.time())[0])
 
     def start(self, physics, eta0) -> None:
-        """Begin at pose ``eta0`` (of the vehicle's slots) at rest, no disturbance held."""
+        """Begin at pose ``eta0`` (of the vehicle's slots) at rest, no disturbance held;
+        the scene's drawn path shown only when it is this task's (the paper's)."""
+        physics.show_reference_path(self.reference == SineReference())
         physics.set_state(eta0, np.zeros(len(eta0)))
         physics.set_disturbance(np.zeros(3))
         super().initialize_episode(physics)
