@@ -157,3 +157,10 @@ def test_a_vehicle_name_where_its_parameters_go_says_where_it_belongs():
         "RunConfig.from_options(..., vehicle='free'))")
     assert RunConfig("hybrid", scenario={"vehicle": "free"}) == \
         RunConfig.from_options("hybrid", vehicle="free")
+
+
+def test_a_vehicle_reads_in_one_short_line():
+    from auv_mujoco.vehicles import FREE, PLANAR
+
+    assert repr(PLANAR) == "Vehicle('planar', family='planar', dof=3)"
+    assert repr(FREE) == "Vehicle('free', family='free', dof=6)"

@@ -71,6 +71,10 @@ class Vehicle:
         if not isinstance(self.defaults, AUVParams):
             raise ValueError(f"vehicle {self.name!r}: defaults must be an AUVParams")
 
+    def __repr__(self) -> str:
+        """Short: the name and what selects its physics (the fields are attributes)."""
+        return f"Vehicle({self.name!r}, family={self.family!r}, dof={self.dof})"
+
     @property
     def planar_slots(self) -> tuple[int, int, int]:
         """The positions of (x, y, psi) in this vehicle's own state vectors."""
