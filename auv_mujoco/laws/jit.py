@@ -14,7 +14,7 @@ import hashlib
 import importlib.util
 from pathlib import Path
 
-__all__ = ["HAVE_NUMBA", "kernel", "law", "law_files", "source_key"]
+__all__ = ["HAVE_NUMBA", "callback", "kernel", "law", "law_files", "source_key"]
 
 HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 PACKAGE = Path(__file__).resolve().parent
@@ -34,16 +34,30 @@ def source_key(extra: tuple[str, ...] = ()) -> str:
     return digest.hexdigest()
 
 
-def _keyed(dispatcher, key: str):
-    """Cache ``dispatcher`` on disk with ``key`` added to numba's index key."""
+def _keyed_cache(py_func, key: str, closure: bool = True):
+    """numba's on-disk cache of ``py_func`` with ``key`` added to its index key, or None
+    if this numba has no such hook. ``closure=False``: the values of ``py_func``'s
+    closure are left out of the key (numba pickles them, and intrinsics pickle
+    differently in every process); they must then follow from the keyed files."""
     from numba.core.caching import FunctionCache
+
+    if not hasattr(FunctionCache, "_index_key"):
+        return None
 
     class KeyedCache(FunctionCache):
         def _index_key(self, sig, codegen):
-            return (*super()._index_key(sig, codegen), key)
+            sig_, magic, (code, cells) = super()._index_key(sig, codegen)
+            return (sig_, magic, (code, cells if closure else ""), key)
 
-    if hasattr(FunctionCache, "_index_key") and hasattr(dispatcher, "enable_caching"):
-        dispatcher._cache = KeyedCache(dispatcher.py_func)
+    return KeyedCache(py_func)
+
+
+def _keyed(dispatcher, key: str):
+    """Cache ``dispatcher`` on disk with ``key`` added to numba's index key."""
+    if hasattr(dispatcher, "enable_caching"):
+        cache = _keyed_cache(dispatcher.py_func, key)
+        if cache is not None:
+            dispatcher._cache = cache
     return dispatcher  # otherwise: compiled once per process, never stale
 
 
@@ -64,3 +78,23 @@ def law(function):
 def kernel(*extra_files: str):
     """A compiled loop's entry point, cached under the laws' key and ``extra_files``."""
     return lambda function: _compile(function, source_key(tuple(extra_files)))
+
+
+def callback(signature, *extra_files: str):
+    """A C callback (a numba ``cfunc`` of ``signature``), compiled at once and cached on
+    disk under the laws' key and ``extra_files``, as :func:`kernel`. Its code must hold
+    no process-specific address as a constant (a cached binary is loaded by later
+    processes), and the values of its closure must follow from those files."""
+
+    def compile_callback(function):
+        from numba.core import sigutils
+        from numba.core.ccallback import CFunc
+
+        compiled = CFunc(function, sigutils.normalize_signature(signature), locals={}, options={"nopython": True})
+        cache = _keyed_cache(function, source_key(tuple(extra_files)), closure=False)
+        if cache is not None:
+            compiled._cache = cache
+        compiled.compile()
+        return compiled
+
+    return compile_callback

@@ -202,25 +202,53 @@ def _intrinsics():
 
         return types.void(types.int64, types.int64, types.int64), codegen
 
-    return pointer_at(types.float64), pointer_at(types.int64), call
+    @intrinsic
+    def table_slot(typingctx):
+        """The address of an int64 global of the calling function's own module (zero
+        when its code is loaded): where the callback keeps the table's address."""
+        def codegen(context, builder, signature, args):
+            module, i64 = builder.module, ir.IntType(64)
+            slot = module.globals.get(_SLOT_NAME)
+            if slot is None:
+                slot = ir.GlobalVariable(module, i64, _SLOT_NAME)
+                slot.initializer = ir.Constant(i64, 0)
+                slot.linkage = "internal"
+            return builder.ptrtoint(slot, i64)
+
+        return types.int64(), codegen
+
+    return pointer_at(types.float64), pointer_at(types.int64), call, table_slot
+
+
+_SLOT_NAME = "auv_mujoco_passive_table"
 
 
 @functools.cache
 def _compiled():
-    """Compile the callback once per process (about a second; the table's address is
-    a compile-time constant, so it is not cached on disk). Returns (cfunc, ctypes)."""
+    """The callback, compiled once (seconds) and then loaded from numba's on-disk cache
+    (keyed like the compiled loops: an edit of this module or of the laws recompiles).
+    The table's address differs in every process, so it is not in the code: the
+    callback keeps it in a global of its own, set here by a call with ``model == 0``.
+    Returns (cfunc, ctypes)."""
     import numba
     from numba import types
 
-    f64_at, i64_at, call = _intrinsics()
-    table_address, row_size, n_total = _TABLE_ADDRESS, ROW, (CAPACITY + 1) * ROW
+    from auv_mujoco.laws.jit import callback
+
+    f64_at, i64_at, call, table_slot = _intrinsics()
+    row_size, n_total = ROW, (CAPACITY + 1) * ROW
     n_coef, n_coef_free = len(COEF_NAMES), len(FREE_COEF_NAMES)
 
-    @numba.cfunc(types.void(types.int64, types.int64), nopython=True)
+    @callback(types.void(types.int64, types.int64), __file__)
     def _passive(model, data):
         """Adds ``laws.hydro.applied_force`` or ``laws.hydro.applied_force_free`` (the
-        functions themselves) to qfrc_passive."""
-        table = numba.carray(i64_at(table_address), n_total)
+        functions themselves) to qfrc_passive. ``model == 0``: keep ``data`` as the
+        table's address (MuJoCo never calls it so)."""
+        slot = numba.carray(i64_at(table_slot()), 1)
+        if model == 0:
+            slot[0] = data
+            return
+        table = numba.carray(i64_at(slot[0]), n_total)
         b = 0
         for row in range(1, table[0] + 1):
             if table[row * row_size] == data:
@@ -256,6 +284,7 @@ def _compiled():
         out_y[0] += f_y
         out_n[0] += f_n
 
+    _passive.ctypes(0, _TABLE_ADDRESS)
     return _passive, _passive.ctypes
 
 
