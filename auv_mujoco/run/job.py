@@ -167,8 +167,8 @@ def _timed(job: Job, name: str):
 
 # What the bar says while the workers compile the compiled loops (a new machine, or an
 # edited law) or load them from numba's on-disk cache (every later job: about a second).
-_PREPARING = ("preparing {n} compiled loop(s): compiled once on a new machine "
-              "(about a minute), then loaded from the cache")
+_PREPARING = ("preparing the compiled loops ({n} left): compiled once on a new "
+              "machine (a minute or two), then loaded from the cache")
 
 
 def _simulate(job: Job) -> Study:
@@ -177,8 +177,8 @@ def _simulate(job: Job) -> Study:
         results = run_specs(job.specs, job.configs, job.out, workers=job.workers,
                             progress=lambda spec: (bar.set_postfix_str(spec.label),
                                                    bar.update(1)),
-                            preparing=lambda n: bar.set_postfix_str(_PREPARING.format(n=n))
-                            if n else None,
+                            preparing=lambda n: bar.set_postfix_str(
+                                _PREPARING.format(n=n) if n else ""),
                             format=[job.six_dof_format if in_six_dof_study(s.role)
                                     else job.format
                                     for s in job.specs])
