@@ -14,7 +14,7 @@ CPU seconds are user + system time of the job and every worker process it starte
 shared: the load average is printed. Options after ``--`` go to the job, e.g.
 ``-- --no-video``.
 
-    python benchmarks/bench_first_run.py [--repeat N] [-- JOB OPTIONS]
+    python benchmarks/bench_first_run.py [--repeat N] [--save PREFIX] [-- JOB OPTIONS]
 """
 
 from __future__ import annotations
@@ -52,6 +52,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=1,
                         help="cold + warm pairs to run (each cold in a new cache)")
+    parser.add_argument("--save", metavar="PREFIX", default=None,
+                        help="also write each job's output to PREFIX-cold.txt, PREFIX-warm.txt")
     parser.add_argument("job", nargs="*", help="options of the job (after --)")
     args = parser.parse_args()
     print(f"load average at start: {os.getloadavg()}, {os.cpu_count()} cores")
@@ -64,6 +66,8 @@ def main() -> None:
             for name in ("cold", "warm"):
                 wall, cpu, stdout = timed_job(args.job, env, tmp / name)
                 print(f"{name:6s} {wall:7.1f} {cpu:7.1f}  {phases(stdout)}", flush=True)
+                if args.save:
+                    Path(f"{args.save}-{name}.txt").write_text(stdout)
 
 
 if __name__ == "__main__":
