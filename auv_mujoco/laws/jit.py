@@ -90,7 +90,8 @@ def callback(signature, *extra_files: str):
         from numba.core import sigutils
         from numba.core.ccallback import CFunc
 
-        compiled = CFunc(function, sigutils.normalize_signature(signature), locals={}, options={"nopython": True})
+        compiled = CFunc(function, sigutils.normalize_signature(signature), locals={},
+                         options={"nopython": True})
         cache = _keyed_cache(function, source_key(tuple(extra_files)), closure=False)
         if cache is not None:
             compiled._cache = cache

@@ -4,7 +4,8 @@ Each run is simulated and saved (``save_run``: every file whole or not at all) i
 worker process; the compiled loops are prepared first, each in one worker only
 (:func:`kernel_group`, :func:`prepare_loop`), so that on a fresh machine the workers
 compile different loops in parallel instead of each compiling every loop, and the runs
-that use a loop start once it is in numba's on-disk cache; the results come back for the figures, videos and report. A run that
+that use a loop start once it is in numba's on-disk cache; the results come back for
+the figures, videos and report. A run that
 fails (diverges, or meets a bad input only a worker can see) does not stop the others:
 they all finish and are written, then :class:`RunsFailed` names the first failure in
 plan order, so the one line a user reads is the same for any number of workers. On
@@ -121,7 +122,7 @@ def _run_grouped(pool, specs, configs, out, formats, order, land, preparing) -> 
         try:
             runs[pool.submit(run_one, specs[i], configs[i], out, formats[i])] = i
         except BrokenExecutor as exc:  # a worker died while the loop was prepared
-            land(i, lambda: _raise(exc))
+            land(i, lambda exc=exc: _raise(exc))  # bound now: the name goes with the block
 
     for members in groups.values():  # the costliest group's loop first
         if len(members) > 1:
