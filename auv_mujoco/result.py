@@ -86,8 +86,18 @@ class Result:
 
     @property
     def vehicle(self) -> Vehicle:
-        """The vehicle this run moved: the one whose state is as wide as ``eta``
-        (:data:`BY_WIDTH`), so ``vehicles.vehicle_of(result)`` is it."""
+        """The vehicle this run moved: the registered one its metadata names
+        (``metadata["scenario"]["vehicle"]``, as ``simulate`` records it) when its state
+        is that wide, else the built-in vehicle of that width (:data:`BY_WIDTH`), so
+        ``vehicles.vehicle_of(result)`` is it."""
+        from auv_mujoco.vehicles import VEHICLES
+
+        meta = self.metadata if isinstance(self.metadata, Mapping) else {}
+        scenario = meta.get("scenario")
+        name = scenario.get("vehicle") if isinstance(scenario, Mapping) else None
+        named = VEHICLES.get(name) if isinstance(name, str) else None
+        if named is not None and named.dof == self.dof:
+            return named
         return BY_WIDTH[self.dof]
 
     def planar_eta(self) -> np.ndarray:

@@ -291,11 +291,17 @@ def hashed_form(config: dict) -> dict:
     its alias ``dof`` (``scenario.vehicle = "free"`` as ``scenario.dof = 6``; the planar
     vehicle is the default and appears in neither), as runs were hashed before vehicles
     had names, so saved runs and sweep records keep their hashes; any other vehicle by
-    its name."""
+    its name and its value (family, slots, model, motors and nominal parameters), so a
+    vehicle registered again under the same name with other data is another run."""
     scenario = config.get("scenario", {})
     alias = dof_alias(scenario["vehicle"]) if "vehicle" in scenario else None
     if alias is None:
-        return dict(config)
+        if "vehicle" not in scenario:
+            return dict(config)
+        v = vehicle_named(scenario["vehicle"], "RunConfig.scenario.vehicle")
+        return {**config, "vehicle_value": {
+            "family": v.family, "slots": list(v.slots), "scene": v.scene, "body": v.body,
+            "actuators": list(v.actuators), "defaults": v.defaults.as_dict()}}
     scenario = {k: v for k, v in scenario.items() if k != "vehicle"}
     return {**config, "scenario": {**scenario, "dof": alias}}
 

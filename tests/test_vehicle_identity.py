@@ -164,3 +164,48 @@ def test_a_vehicle_reads_in_one_short_line():
 
     assert repr(PLANAR) == "Vehicle('planar', family='planar', dof=3)"
     assert repr(FREE) == "Vehicle('free', family='free', dof=6)"
+
+
+def test_a_result_names_the_vehicle_it_ran_saved_or_not(toy, tmp_path):
+    from auv_mujoco import Result
+
+    r = simulate("pd", vehicle="toy", duration=0.2)
+    assert r.vehicle is toy and repr(r).startswith("Result(controller='pd', engine='analytic', "
+                                                   "vehicle='toy',")
+    r.save(tmp_path / "run")
+    assert Result.load(tmp_path / "run").vehicle is toy
+    assert simulate("pd", duration=0.1).vehicle.name == "planar"
+
+
+def test_a_vehicle_registered_again_with_other_data_is_another_run(toy, tmp_path):
+    from auv_mujoco import Result
+    from auv_mujoco.vehicles import PLANAR, VEHICLES, register_vehicle
+
+    key = RunConfig.from_options("pd", vehicle="toy", duration=0.3).key()
+    simulate("pd", vehicle="toy", duration=0.2).save(tmp_path / "run")
+    VEHICLES.pop("toy")
+    register_vehicle(dataclasses.replace(PLANAR, name="toy", defaults=AUVParams(mass=50.0)))
+    assert RunConfig.from_options("pd", vehicle="toy", duration=0.3).key() != key
+    with pytest.raises(ConfigError, match=r"config_hash.*is invalid: expected"):
+        Result.load(tmp_path / "run")  # its run is not the one "toy" now names
+
+
+def test_a_vehicle_value_is_checked_when_it_is_made():
+    from auv_mujoco.vehicles import PLANAR, vehicle_of
+
+    refused = {
+        "name": (3, "vehicle name 3: a non-empty identifier (letters, digits, underscores), "
+                    "as runs and files name it"),
+        "slots": ((0, 0, 5), "vehicle 'planar': slots (0, 0, 5) must be distinct indices "
+                             "0..5 of Fossen's 6-vectors, in increasing order"),
+        "family": ("free", "vehicle 'planar': the 'free' family moves slots (0, 1, 2, 3, 4, "
+                           "5), not (0, 1, 5)"),
+    }
+    for field, (value, message) in refused.items():
+        with pytest.raises(ValueError) as err:
+            dataclasses.replace(PLANAR, **{field: value})
+        assert str(err.value) == message
+    with pytest.raises(ConfigError) as err:
+        vehicle_of(5)
+    assert str(err.value) == ("vehicle=5 is invalid: expected a Vehicle, a registered "
+                              "vehicle's name ('planar', 'free') or a run description")

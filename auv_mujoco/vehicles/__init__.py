@@ -85,4 +85,7 @@ def vehicle_of(thing) -> Vehicle:
     named = getattr(thing, "vehicle", None)
     if isinstance(named, (Vehicle, str)):
         return vehicle_named(named)
+    if not hasattr(thing, "dof"):
+        raise ConfigError("vehicle", thing, "a Vehicle, a registered vehicle's name ("
+                          + ", ".join(map(repr, VEHICLES)) + ") or a run description")
     return vehicle_of_dof(thing.dof)

@@ -15,11 +15,14 @@ import dataclasses
 
 from auv_mujoco.params import AUVParams
 
-__all__ = ["ETA_NAMES", "NU_NAMES", "TAU_NAMES", "Vehicle"]
+__all__ = ["ETA_NAMES", "FAMILY_SLOTS", "NU_NAMES", "TAU_NAMES", "Vehicle"]
 
 ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
 NU_NAMES = ("u", "v", "w", "p", "q", "r")
 TAU_NAMES = ("X", "Y", "Z", "K", "M", "N")
+# The dynamics families the engines step, and the slots each moves (a family not here is
+# refused by the engines, with the families they know).
+FAMILY_SLOTS = {"planar": (0, 1, 5), "free": (0, 1, 2, 3, 4, 5)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,6 +66,17 @@ class Vehicle:
     family: str = "planar"
 
     def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.isidentifier():
+            raise ValueError(f"vehicle name {self.name!r}: a non-empty identifier (letters, "
+                             "digits, underscores), as runs and files name it")
+        if (not all(isinstance(s, int) and 0 <= s < 6 for s in self.slots)
+                or list(self.slots) != sorted(set(self.slots))):
+            raise ValueError(f"vehicle {self.name!r}: slots {self.slots!r} must be distinct "
+                             "indices 0..5 of Fossen's 6-vectors, in increasing order")
+        known = FAMILY_SLOTS.get(self.family)
+        if known is not None and tuple(self.slots) != known:
+            raise ValueError(f"vehicle {self.name!r}: the {self.family!r} family moves slots "
+                             f"{known}, not {tuple(self.slots)}")
         if len(self.slots) != self.dof or len(self.actuators) != self.dof:
             raise ValueError(f"vehicle {self.name!r}: slots and actuators need {self.dof} "
                              "entries each")
