@@ -5,7 +5,6 @@ joint, scene, motors), not from a test of ``dof``."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -50,8 +49,11 @@ def test_result_projection_follows_the_vehicle_data(monkeypatch):
     import types
 
     # (a Vehicle refuses slots out of order: the stand-in has only what the result reads)
-    moved = types.SimpleNamespace(name="moved", dof=6, slots=(0, 1, 5, 2, 3, 4),
-                                  planar_slots=(0, 1, 2))
+    from auv_mujoco.vehicles.base import ETA_NAMES
+
+    slots = (0, 1, 5, 2, 3, 4)
+    moved = types.SimpleNamespace(name="moved", dof=6, slots=slots, planar_slots=(0, 1, 2),
+                                  eta_names=tuple(ETA_NAMES[i] for i in slots))
     r = _result(FREE)
     monkeypatch.setattr(Result, "vehicle", property(lambda self: moved))
     np.testing.assert_array_equal(r.planar_eta(), r.eta[:, [0, 1, 2]])
