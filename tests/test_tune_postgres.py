@@ -122,3 +122,24 @@ def test_optuna_dashboard_reads_the_study(server, tmp_path):
     studies = {s["study_name"]: s for s in json.loads(body)["study_summaries"]}
     assert "dashboard" in studies
     assert studies["dashboard"]["directions"] == ["minimize", "minimize"]
+
+
+@pytest.mark.parametrize("url, shown", [
+    ("postgresql:/u:s3cr3t-pw@host/db", "postgresql:/u:***@host/db"),
+    ("postgresql://u:pa/s3cr3t-pw@host:bad/db", "postgresql://u:***@host:bad/db"),
+    ("postgresql://u:p@ss-s3cr3t@host/db", "postgresql://u:***@host/db"),
+    ("postgresql://u:p%40ss-s3cr3t@host/db", "postgresql://u:***@host/db"),
+])
+def test_a_storage_url_password_never_reaches_a_message(url, shown, tmp_path, capsys):
+    """Malformed or not, a URL's password is masked up to its last @ before anything
+    shows it (no server needed: each is refused before it connects)."""
+    from auv_mujoco.tune.cli import main
+    from auv_mujoco.tune.masking import masked, scrubbed
+
+    assert masked(url) == shown
+    assert main(["--storage", url, "--trials", "1", "--duration", "0.2", "--no-confirm",
+                 "--workers", "0", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: --storage='{shown}' is invalid") and "s3cr3t" not in err
+    assert scrubbed("a driver said s3cr3t-pw and appropriate", "postgresql://u:s3cr3t-pw@h/d") \
+        == "a driver said *** and appropriate"

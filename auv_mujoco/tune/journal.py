@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.tune.masking import masked
 
 __all__ = ["JOURNAL_START", "SYNC_S", "LocalJournal", "WorkerMark", "journal_path", "open_journal",
            "reap_orphans", "sync_journal"]
@@ -49,16 +50,16 @@ def open_journal(url: str, path: Path):
     from optuna.storages import JournalStorage
 
     if not path.parent.is_dir():
-        raise ConfigError("--storage", url, f"a journal file in an existing directory "
+        raise ConfigError("--storage", masked(url), f"a journal file in an existing directory "
                           f"({path.parent} does not exist)")
     _register_backend()
     try:
         return JournalStorage(LocalJournal(path))
     except JournalDamaged as exc:
-        raise ConfigError("--storage", url, f"an intact Optuna journal file ({exc})") \
+        raise ConfigError("--storage", masked(url), f"an intact Optuna journal file ({exc})") \
             from None
     except (OSError, ValueError) as exc:
-        raise ConfigError("--storage", url, f"a readable Optuna journal file "
+        raise ConfigError("--storage", masked(url), f"a readable Optuna journal file "
                           f"({type(exc).__name__}: {exc})") from None
 
 

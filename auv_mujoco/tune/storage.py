@@ -108,24 +108,24 @@ def check_storage_file(url: str, path: Path, kind: str) -> None:
     written (see the module docstring)."""
     try:
         if path.is_dir():
-            raise ConfigError("--storage", url, f"a {kind} file ({path} is a directory)")
+            raise ConfigError("--storage", masked(url), f"a {kind} file ({path} is a directory)")
         if not path.exists() or path.stat().st_size == 0:
             return
         with open(path, "rb") as f:
             head = f.read(len(SQLITE_HEADER))
     except OSError as exc:
-        raise ConfigError("--storage", url, f"a readable {kind} file ({_reason(exc)})") \
+        raise ConfigError("--storage", masked(url), f"a readable {kind} file ({_reason(exc)})") \
             from None
     what = _describe(head)
     if kind == "journal":
         if what != "an Optuna journal file":
             hint = f": use sqlite:///{path}" if what == "a SQLite database" else ""
-            raise ConfigError("--storage", url, f"an Optuna journal file ({path} is {what}"
+            raise ConfigError("--storage", masked(url), f"an Optuna journal file ({path} is {what}"
                               f"{hint})")
         return
     if what != "a SQLite database":
         hint = f": use journal:{path}" if what == "an Optuna journal file" else ""
-        raise ConfigError("--storage", url, f"a SQLite database ({path} is {what}{hint})")
+        raise ConfigError("--storage", masked(url), f"a SQLite database ({path} is {what}{hint})")
     try:
         uri = "file:" + str(path.resolve()) + "?mode=ro"
         with contextlib.closing(sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_S)) as c:
@@ -133,13 +133,13 @@ def check_storage_file(url: str, path: Path, kind: str) -> None:
                 "SELECT name FROM sqlite_master WHERE type = 'table'")}
             problems = [row[0] for row in c.execute("PRAGMA quick_check(3)")]
     except sqlite3.Error as exc:
-        raise ConfigError("--storage", url, f"an intact SQLite database ({path}: "
+        raise ConfigError("--storage", masked(url), f"an intact SQLite database ({path}: "
                           f"{_reason(exc)})") from None
     if problems != ["ok"]:
-        raise ConfigError("--storage", url, f"an intact SQLite database ({path} is damaged: "
-                          f"{'; '.join(problems)})")
+        raise ConfigError("--storage", masked(url), f"an intact SQLite database ({path} is "
+                          f"damaged: {'; '.join(problems)})")
     if tables and not all(t in tables for t in OPTUNA_TABLES):
-        raise ConfigError("--storage", url, f"an Optuna study database ({path} is another "
+        raise ConfigError("--storage", masked(url), f"an Optuna study database ({path} is another "
                           f"program's SQLite database, with tables "
                           f"{', '.join(sorted(tables)[:5])})")
 
@@ -191,14 +191,14 @@ def open_storage(url: str, *, heartbeat: bool = True, check: bool = True):
             check_storage_file(url, journal, "journal")
         return open_journal(url, journal)
     if not isinstance(url, str) or "://" not in url:
-        raise ConfigError("--storage", url, "an Optuna RDB URL or a journal file, e.g. "
+        raise ConfigError("--storage", masked(url), "an Optuna RDB URL or a journal file, e.g. "
                           "sqlite:///runs/tune/study.db, journal:runs/tune/study.journal "
                           "or postgresql://user@host/db")
     path = sqlite_path(url)
     kwargs = {}
     if path is not None:
         if not path.parent.is_dir():
-            raise ConfigError("--storage", url, f"a SQLite file in an existing directory "
+            raise ConfigError("--storage", masked(url), f"a SQLite file in an existing directory "
                               f"({path.parent} does not exist)")
         if check:
             check_storage_file(url, path, "sqlite")

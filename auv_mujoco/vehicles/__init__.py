@@ -11,7 +11,11 @@
 
 Adding a vehicle is one file here (a :class:`Vehicle` value, with its nominal
 parameters in ``defaults``) plus its MJCF model, and ``register_vehicle(MY_VEHICLE)``;
-``Scenario(vehicle="my_vehicle")`` (and every surface above it) then runs it.
+``Scenario(vehicle="my_vehicle")`` then runs it through ``simulate``, ``RunConfig``,
+the main job's configuration file and the sweeps (``[scenario] vehicle``). The tuner
+and the suite's tasks are of the planar vehicle (the suite's ``depth_track``: the free
+one). ``make_engine`` also takes an unregistered value, to step a plant; a run, whose
+identity is its vehicle's name, needs a registered one.
 """
 
 from __future__ import annotations
