@@ -88,6 +88,7 @@ DEFAULT_TESTS = {  # module (prefix) -> the fast subset that should kill its mut
     "auv_mujoco/vehicles/__init__.py": ["tests/test_vehicle_identity.py",
                                         "tests/test_vehicle_engines.py", "tests/test_howto.py"],
     "auv_mujoco/vehicles/": ["tests/test_option_table.py"],
+    "auv_mujoco/tune/masking.py": ["tests/test_tune_postgres.py"],
     "auv_mujoco/runconfig.py": ["tests/test_option_table.py", "tests/test_runconfig.py"],
 }
 FALLBACK_TESTS = MODEL + GL + LAWS + MUJOCO
