@@ -143,3 +143,20 @@ def test_a_storage_url_password_never_reaches_a_message(url, shown, tmp_path, ca
     assert err.startswith(f"error: --storage='{shown}' is invalid") and "s3cr3t" not in err
     assert scrubbed("a driver said s3cr3t-pw and appropriate", "postgresql://u:s3cr3t-pw@h/d") \
         == "a driver said *** and appropriate"
+
+
+def test_masking_takes_the_password_whole_and_only_the_password():
+    """Every character between the user's colon and the last @ is hidden, however many
+    colons it holds; a driver's text loses the password as written and as decoded, from
+    4 characters up; a string with no scheme or no password is left as it is."""
+    from auv_mujoco.tune.masking import MIN_SCRUBBED, masked, scrubbed
+
+    assert masked("postgresql://u:pa:ss@h/d") == "postgresql://u:***@h/d"
+    assert masked("u:secret@host/db") == "u:secret@host/db"  # no scheme: not a URL
+    assert masked("postgresql://@h/d") == "postgresql://@h/d"
+    assert masked("postgresql://u@h/d") == "postgresql://u@h/d"
+    assert MIN_SCRUBBED == 4
+    assert scrubbed("x abcd y abc", "postgresql://u:abcd@h/d") == "x *** y abc"
+    assert scrubbed("x abc y", "postgresql://u:abc@h/d") == "x abc y"  # too short to find
+    assert scrubbed("ab!cd and ab%21cd, abcd", "postgresql://u:ab%21cd@h/d") == \
+        "*** and ***, abcd"

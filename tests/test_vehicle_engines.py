@@ -9,6 +9,7 @@ import pytest
 from auv_mujoco import AUVParams, ConfigError
 from auv_mujoco import engines as engines_module
 from auv_mujoco.engines import ENGINES, make_engine
+from auv_mujoco.mujoco.model import MODELS_DIR, load_model
 from auv_mujoco.vehicles import FREE, PLANAR, VEHICLES
 
 P = AUVParams()
@@ -138,3 +139,24 @@ def test_the_engine_renderer_and_suite_place_a_family_alike(vehicle):
         assert abs(eta_s[heading] - eta_e[heading]) <= 1e-15
         np.testing.assert_allclose(eta_e, eta[k], rtol=0, atol=1e-12)
         np.testing.assert_allclose(nu_e, nu[k], rtol=0, atol=1e-12)
+
+
+def test_the_free_familys_tilt_is_the_angle_between_body_and_earth_z():
+    """tilt = acos(cos(phi) cos(theta)) for a ZYX attitude; 0 level, pi upside down."""
+    import math
+
+    import mujoco
+
+    from auv_mujoco.laws.free import quaternion
+    from auv_mujoco.mujoco.families import FAMILIES
+
+    family = FAMILIES["free"]
+    model = load_model(MODELS_DIR / FREE.scene)
+    ids = family.resolve(model)
+    data = mujoco.MjData(model)
+    for phi, theta, psi in ((0.0, 0.0, 1.0), (0.3, 0.2, -0.7), (0.0, 1.2, 0.0), (math.pi, 0.0,
+                                                                                 0.0)):
+        data.qpos[ids.qpos + 3: ids.qpos + 7] = getattr(quaternion, "py_func", quaternion)(
+            phi, theta, psi)
+        assert family.tilt(data, ids) == pytest.approx(math.acos(math.cos(phi)
+                                                                 * math.cos(theta)), abs=1e-12)

@@ -209,3 +209,14 @@ def test_a_vehicle_value_is_checked_when_it_is_made():
         vehicle_of(5)
     assert str(err.value) == ("vehicle=5 is invalid: expected a Vehicle, a registered "
                               "vehicle's name ('planar', 'free') or a run description")
+
+
+def test_the_dof_alias_is_an_integer_3_or_6_not_a_float_or_a_bool():
+    from auv_mujoco.vehicles import FREE, PLANAR, vehicle_of_dof
+
+    assert vehicle_of_dof(3) is PLANAR and vehicle_of_dof(np.int64(6)) is FREE
+    for bad in (3.0, True, 4):
+        with pytest.raises(ConfigError) as err:
+            vehicle_of_dof(bad)
+        assert str(err.value) == (f"dof={bad!r} is invalid: expected 3 (planar) or 6 (free), "
+                                  "an integer")

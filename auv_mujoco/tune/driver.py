@@ -7,7 +7,7 @@ storage. Before each trial it takes the claim lock, counts the study's trials (s
 asks Optuna for the next trial, releasing the lock once the trial exists: however many
 workers run, the study never passes ``trials``. Many machines can run the same command
 against one PostgreSQL database, whose advisory lock is the claim lock of every machine
-(:class:`~.storage.ServerLock`), so the count is exact across them; give each machine
+(:class:`~.locks.ServerLock`), so the count is exact across them; give each machine
 its own ``--seed``. (On another server database the lock is per machine.)
 
 A rerun continues the study: finished trials are kept, never recomputed; a trial left
@@ -45,9 +45,9 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.processes import process_pool, stop_pool
 from auv_mujoco.tune.interrupts import TrialInterrupts
 from auv_mujoco.tune.journal import WorkerMark, journal_path, reap_orphans, sync_journal
+from auv_mujoco.tune.locks import ClaimLock
 from auv_mujoco.tune.spec import TuneSpec
 from auv_mujoco.tune.storage import (
-    ClaimLock,
     fail_and_requeue,
     finished,
     may_ask,

@@ -30,8 +30,6 @@ is a :class:`StorageError` (:func:`storage_errors`); the trials finished before 
 from __future__ import annotations
 
 import contextlib
-import hashlib
-import os
 import sqlite3
 import time
 import warnings
@@ -41,9 +39,9 @@ from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.tune.journal import JOURNAL_START, journal_path, open_journal
 from auv_mujoco.tune.masking import masked, scrubbed
 
-__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "ClaimLock", "ServerLock",
-           "StorageError", "check_storage_file", "counted", "fail_and_requeue", "finished",
-           "may_ask", "open_storage", "sqlite_path", "storage_errors"]
+__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "StorageError", "check_storage_file",
+           "counted", "fail_and_requeue", "finished", "may_ask", "open_storage", "sqlite_path",
+           "storage_errors"]
 
 HEARTBEAT_S = 1
 GRACE_S = 4
@@ -290,94 +288,3 @@ def finished(trials) -> int:
     """Trials done: complete, or failed with a reason."""
     return sum(1 for t in trials if _state_names(t) == "COMPLETE" or (
         _state_names(t) == "FAIL" and FAILURE_ATTR in t.user_attrs))
-
-
-class ClaimLock:
-    """An exclusive ``flock`` on ``path`` (re-entrant: nested acquires are counted)."""
-
-    def __init__(self, path: Path):
-        self.path = Path(path)
-        self._fd: int | None = None
-        self._depth = 0
-
-    def acquire(self) -> None:
-        if self._depth == 0:
-            import fcntl
-
-            fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX)
-            except BaseException:
-                os.close(fd)
-                raise
-            self._fd = fd
-        self._depth += 1
-
-    def release(self) -> None:
-        if self._depth == 0:
-            return
-        self._depth -= 1
-        if self._depth == 0 and self._fd is not None:
-            with contextlib.suppress(OSError):
-                os.close(self._fd)  # closing drops the lock
-            self._fd = None
-
-    @property
-    def held(self) -> bool:
-        return self._depth > 0
-
-    @classmethod
-    def for_storage(cls, url: str, out: Path) -> ClaimLock | ServerLock:
-        """The lock every process claiming trials in ``url`` takes: beside a storage file,
-        in a PostgreSQL database itself (every machine takes the same one), else in
-        ``out`` (one machine's processes)."""
-        if isinstance(url, str) and url.startswith("postgresql"):
-            return ServerLock(url)
-        path = sqlite_path(url) or journal_path(url)
-        return cls(Path(str(path) + ".claim") if path is not None else out / ".study.claim")
-
-
-class ServerLock:
-    """The claim lock of a PostgreSQL storage: a session-level advisory lock
-    (``pg_advisory_lock``) of the database, held on a connection of its own, so the
-    processes of every machine sharing the database take turns (re-entrant like
-    :class:`ClaimLock`; closing the connection drops it, also when a process dies)."""
-
-    KEY = int.from_bytes(hashlib.sha256(b"auv_mujoco.tune claim").digest()[:8], "big",
-                         signed=True)
-
-    def __init__(self, url: str):
-        self.url = url
-        self._engine = None
-        self._connection = None
-        self._depth = 0
-
-    def acquire(self) -> None:
-        if self._depth == 0:
-            from sqlalchemy import create_engine, text
-            from sqlalchemy.pool import NullPool
-
-            if self._engine is None:
-                self._engine = create_engine(self.url, poolclass=NullPool)
-            connection = self._engine.connect()
-            try:
-                connection.execute(text("SELECT pg_advisory_lock(:key)"), {"key": self.KEY})
-            except BaseException:
-                connection.close()
-                raise
-            self._connection = connection
-        self._depth += 1
-
-    def release(self) -> None:
-        if self._depth == 0:
-            return
-        self._depth -= 1
-        if self._depth == 0 and self._connection is not None:
-            with contextlib.suppress(Exception):
-                self._connection.close()  # the session ends: its advisory lock goes
-            self._connection = None
-
-    @property
-    def held(self) -> bool:
-        return self._depth > 0
-
