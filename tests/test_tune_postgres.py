@@ -152,7 +152,8 @@ def test_masking_takes_the_password_whole_and_only_the_password():
     from auv_mujoco.tune.masking import MIN_SCRUBBED, masked, scrubbed
 
     assert masked("postgresql://u:pa:ss@h/d") == "postgresql://u:***@h/d"
-    assert masked("u:secret@host/db") == "u:secret@host/db"  # no scheme: not a URL
+    assert masked("u:secret@host/db") == "u:secret@host/db"  # no user:password after u:
+    assert masked("/tmp/u:secret@host") == "/tmp/u:secret@host"  # no scheme: a path
     assert masked("postgresql://@h/d") == "postgresql://@h/d"
     assert masked("postgresql://u@h/d") == "postgresql://u@h/d"
     assert MIN_SCRUBBED == 4
