@@ -176,7 +176,25 @@ class WorkerPool(ProcessPoolExecutor):
         may be blocked writing to a worker that is gone; the tasks are cancelled anyway),
         and once every worker is gone this process closes its own copy of the result
         pipe's write end: the pool's manager thread then reads end-of-file instead of
-        waiting, and treats the pool as broken, as it is."""
+        waiting, and treats the pool as broken, as it is. That thread may also fail on a
+        pipe closed under it: while the pool ends, its traceback is not printed (another
+        thread's still is)."""
+        manager = getattr(self, "_executor_manager_thread", None)
+        previous = threading.excepthook
+
+        def quiet(args):  # the manager thread may fail on the pipes closed under it
+            if args.thread is not manager:
+                previous(args)
+
+        threading.excepthook = quiet
+        try:
+            self._end_now()
+        finally:
+            if threading.excepthook is quiet:
+                threading.excepthook = previous
+
+    def _end_now(self) -> None:
+        """:meth:`stop`'s work (see there)."""
         queue = getattr(self, "_call_queue", None)  # concurrent.futures' task queue
         results = getattr(self, "_result_queue", None)  # and result pipe (shutdown drops them)
         if queue is not None:

@@ -258,3 +258,32 @@ def test_two_sweeps_never_share_an_out(tmp_path):
     assert proc.returncode == 2
     assert "another auv_mujoco job is writing there now" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_stopping_a_pool_prints_no_traceback_of_its_own_manager_thread(monkeypatch):
+    """While a pool is ended, an exception of its manager thread (on a pipe closed under
+    it) is not printed; any other thread's still goes to the hook; the hook is put back."""
+    import collections
+    import threading
+
+    from auv_mujoco.processes import process_pool
+
+    reported = []
+    hook = reported.append
+    monkeypatch.setattr(threading, "excepthook", lambda args: hook(args.thread))
+    installed = threading.excepthook
+    pool = process_pool(1)
+    assert pool.submit(int, "7").result() == 7
+    manager = pool._executor_manager_thread
+    other = threading.Thread(name="another")
+    args = collections.namedtuple("ExceptHookArgs", "exc_type exc_value exc_traceback thread")
+    end_now = pool._end_now
+
+    def failing_end_now():
+        threading.excepthook(args(OSError, OSError("handle is closed"), None, manager))
+        threading.excepthook(args(OSError, OSError("elsewhere"), None, other))
+        end_now()
+
+    monkeypatch.setattr(pool, "_end_now", failing_end_now)
+    pool.stop()
+    assert reported == [other] and threading.excepthook is installed
