@@ -32,6 +32,7 @@ import signal
 import sys
 import threading
 import time
+import weakref
 from concurrent.futures import ProcessPoolExecutor
 
 from auv_mujoco import io
@@ -161,6 +162,13 @@ class WorkerPool(ProcessPoolExecutor):
                          initializer=_initialize,
                          initargs=(os.getpid(), initializer, tuple(initargs)))
 
+    def submit(self, fn, /, *args, **kwargs):
+        future = super().submit(fn, *args, **kwargs)
+        manager = getattr(self, "_executor_manager_thread", None)
+        if manager is not None:
+            QUIET_THREADS.add(manager)
+        return future
+
     def worker_pids(self) -> list[int]:
         """Process ids of this pool's live workers."""
         return [p.pid for p in multiprocessing.active_children()
@@ -176,25 +184,7 @@ class WorkerPool(ProcessPoolExecutor):
         may be blocked writing to a worker that is gone; the tasks are cancelled anyway),
         and once every worker is gone this process closes its own copy of the result
         pipe's write end: the pool's manager thread then reads end-of-file instead of
-        waiting, and treats the pool as broken, as it is. That thread may also fail on a
-        pipe closed under it: while the pool ends, its traceback is not printed (another
-        thread's still is)."""
-        manager = getattr(self, "_executor_manager_thread", None)
-        previous = threading.excepthook
-
-        def quiet(args):  # the manager thread may fail on the pipes closed under it
-            if args.thread is not manager:
-                previous(args)
-
-        threading.excepthook = quiet
-        try:
-            self._end_now()
-        finally:
-            if threading.excepthook is quiet:
-                threading.excepthook = previous
-
-    def _end_now(self) -> None:
-        """:meth:`stop`'s work (see there)."""
+        waiting, and treats the pool as broken, as it is."""
         queue = getattr(self, "_call_queue", None)  # concurrent.futures' task queue
         results = getattr(self, "_result_queue", None)  # and result pipe (shutdown drops them)
         if queue is not None:
@@ -235,6 +225,24 @@ def stop_pool(pool) -> None:
         pool.stop()
     else:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+# The manager threads of our pools (concurrent.futures' own, one per pool). A worker
+# killed by a signal (Ctrl-C reaches the whole process group) or ended by
+# WorkerPool.stop can leave that thread failing on a pipe closed under it; the failure
+# reaches the job through the pool's futures (BrokenProcessPool: one line and an exit
+# status), so the thread's own traceback is not printed. Every other thread's still is.
+QUIET_THREADS: weakref.WeakSet = weakref.WeakSet()
+_previous_excepthook = threading.excepthook
+
+
+def _excepthook(args) -> None:
+    if args.thread in QUIET_THREADS:
+        return
+    _previous_excepthook(args)
+
+
+threading.excepthook = _excepthook
 
 
 class InterruptWatch:

@@ -260,30 +260,27 @@ def test_two_sweeps_never_share_an_out(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 1
 
 
-def test_stopping_a_pool_prints_no_traceback_of_its_own_manager_thread(monkeypatch):
-    """While a pool is ended, an exception of its manager thread (on a pipe closed under
-    it) is not printed; any other thread's still goes to the hook; the hook is put back."""
+def test_a_pools_manager_thread_prints_no_traceback_any_other_thread_does(monkeypatch):
+    """Ctrl-C reaches the workers too: the pool's manager thread may then fail on a pipe
+    closed under it, and that reaches the job through the futures (one line); its own
+    traceback is not printed. Another thread's still goes to the hook before ours."""
     import collections
     import threading
 
+    from auv_mujoco import processes
     from auv_mujoco.processes import process_pool
 
-    reported = []
-    hook = reported.append
-    monkeypatch.setattr(threading, "excepthook", lambda args: hook(args.thread))
-    installed = threading.excepthook
     pool = process_pool(1)
-    assert pool.submit(int, "7").result() == 7
-    manager = pool._executor_manager_thread
-    other = threading.Thread(name="another")
+    try:
+        assert pool.submit(int, "7").result() == 7
+        manager = pool._executor_manager_thread
+    finally:
+        pool.stop()
+    assert manager in processes.QUIET_THREADS
+    forwarded = []
+    monkeypatch.setattr(processes, "_previous_excepthook", lambda a: forwarded.append(a.thread))
     args = collections.namedtuple("ExceptHookArgs", "exc_type exc_value exc_traceback thread")
-    end_now = pool._end_now
-
-    def failing_end_now():
-        threading.excepthook(args(OSError, OSError("handle is closed"), None, manager))
-        threading.excepthook(args(OSError, OSError("elsewhere"), None, other))
-        end_now()
-
-    monkeypatch.setattr(pool, "_end_now", failing_end_now)
-    pool.stop()
-    assert reported == [other] and threading.excepthook is installed
+    other = threading.Thread(name="another")
+    processes._excepthook(args(OSError, OSError("handle is closed"), None, manager))
+    processes._excepthook(args(OSError, OSError("elsewhere"), None, other))
+    assert forwarded == [other]
