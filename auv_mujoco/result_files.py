@@ -8,9 +8,9 @@ psi_d tau_X tau_Y tau_N``; 6-DOF: ``t x y z phi theta psi u v w p q r x_d y_d ps
 tau_X tau_Y tau_Z tau_K tau_M tau_N``), in one of :data:`FORMATS`:
 
 - ``"parquet"`` (the default): ``trajectory.parquet``, Apache Parquet as written by
-  pyarrow (float64 columns, byte-stream-split encoding, zstd level 19, one row group, a
+  pyarrow (float64 columns, byte-stream-split encoding, zstd level 11, one row group, a
   CRC-32 checksum on every page), lossless and about a fifth of the CSV's size (a 100 s
-  run at 1 ms: ~4.2 MB against ~21 MB). Read it with :meth:`Result.load`,
+  run at 1 ms: ~4.3 MB against ~21 MB). Read it with :meth:`Result.load`,
   ``pyarrow.parquet.read_table`` or ``pandas.read_parquet``. **The reference columns
   ``x_d, y_d, psi_d`` are not stored** when they are exactly the path named in
   ``metadata["scenario"]["reference"]`` sampled at the run's ``t`` (as
@@ -126,10 +126,11 @@ VERSION = 2  # files saved before the record existed count as version 1 (not rea
 METADATA, METRICS = "metadata.json", "metrics.json"
 RUN_FILES = (METADATA, METRICS, *TRAJECTORY_FILES.values())
 FIELDS = ("t", "eta", "nu", "eta_d", "tau")
-# Measured on the default job's 12 runs (100 s at 1 ms): byte-stream-split + zstd 19 is
-# 17 % smaller than plain + zstd 19; zstd 22 and smaller statistics gain < 0.1 %;
-# brotli 11 gains 2 % at 30x the write time (19 s a run); zstd 15 is 0.3 % larger.
-_PARQUET = {"compression": "zstd", "compression_level": 19, "use_dictionary": False,
+# Measured on the default job's 12 runs (100 s at 1 ms): byte-stream-split + zstd is
+# 17 % smaller than plain + zstd; zstd 11 writes the 12 in 0.95 CPU-s (51.1 MB), zstd 19
+# in 14.5 CPU-s (50.3 MB, 1.6 % smaller: 15x the CPU for it), zstd 10 in 0.51 (54.9 MB);
+# brotli 11 gains 2 % at 30x zstd 19's write time.
+_PARQUET = {"compression": "zstd", "compression_level": 11, "use_dictionary": False,
             "use_byte_stream_split": True, "write_page_checksum": True}
 _SCHEMA_KEY = b"auv_mujoco"
 _SAVED_BEFORE = ("a run saved by Result.save of this version, whose metadata.json records "
