@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from auv_mujoco import simulate
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.figures import FIGURES, envelope, make_figures
 from auv_mujoco.figures.style import save_figure
 from auv_mujoco.report.build import figure_caption
@@ -49,6 +50,20 @@ def test_every_figure_written_as_png_and_svg(written):
         assert png.stat().st_size > 10_000
         assert svg.read_text().lstrip().startswith("<?xml")
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary left
+
+
+def test_figures_in_the_formats_asked_for(study, tmp_path):
+    paths = make_figures(study, tmp_path, names=["fig4_psi"], formats=("svg",))
+    assert paths == {"fig4_psi": [tmp_path / "fig4_psi.svg"]}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig4_psi.svg"]
+    both = make_figures(study, tmp_path / "b", names=["fig4_psi"], formats=("svg", "png"))
+    assert [p.name for p in both["fig4_psi"]] == ["fig4_psi.png", "fig4_psi.svg"]  # PNG first
+    for bad in ((), ("png", "png"), ("pdf",), 3):
+        with pytest.raises(ConfigError) as info:
+            make_figures(study, tmp_path / "c", names=["fig4_psi"], formats=bad)
+        assert str(info.value) == (f"formats={bad!r} is invalid: expected one or more of "
+                                   "png, svg, each once")
+    assert not (tmp_path / "c").exists()  # refused before anything is drawn
 
 
 def _labels(fig):

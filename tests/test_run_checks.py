@@ -160,6 +160,12 @@ def test_whole_steps_in_the_api_with_float_rounding_tolerated():
      "renders no video)"),
     (["--videos", "v", "--no-video"], "error: --videos conflicts with --no-video (which "
      "renders no video)"),
+    (["--figure-format", "svg", "--no-figures"], "error: --figure-format conflicts with "
+     "--no-figures (which draws no figures)"),
+    (["--figure-format", "svg,svg"], "error: argument --figure-format: 'svg,svg': expected a "
+     "comma list of png, svg, each once"),
+    (["--figure-format", "pdf"], "error: argument --figure-format: 'pdf': expected a comma "
+     "list of png, svg"),
 ])
 def test_conflicting_options_are_refused(argv, line, refused):
     assert refused(argv) == line

@@ -56,13 +56,14 @@ def test_main_returns_0_and_writes_only_under_out(job):
     assert {p.name for p in base.iterdir()} == {"cwd", "out"}
     files = _files(out)
     for name in ("report.html", "report.md", "claims.json", "study.json",
-                 "figures/fig3_xy_tracking.png", "figures/fig5_errors.svg",
+                 "figures/fig3_xy_tracking.png", "figures/fig5_errors.png",
                  "mujoco-hybrid/trajectory.parquet", "analytic-fsmc-sigma10/metrics.json",
                  "mujoco-fluid-hybrid/steady_metrics.json", "analytic-hybrid-sat/spec.json"):
         assert name in files
     if _has_gl():
         assert "videos/out_fsmc_vs_hybrid_mujoco.mp4" in files
     assert not [f for f in files if f.endswith(".tmp")]
+    assert not [f for f in files if f.endswith(".svg")]  # PNG only unless --figure-format
 
 
 def test_study_json_lists_every_run_with_its_saved_metrics(job):

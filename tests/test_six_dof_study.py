@@ -98,7 +98,7 @@ def test_cli_dof_conflicts(capsys, tmp_path):
 def six_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("six") / "run"
     status = main(["--dof", "6", "--duration", "5", "--no-video", "--quiet",
-                   "--workers", "2", "--out", str(out)])
+                   "--figure-format", "svg,png", "--workers", "2", "--out", str(out)])
     assert status == 0
     return out
 

@@ -13,12 +13,16 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.io import atomic_path
 
-__all__ = ["AXIS_COLORS", "COLORS", "FORMATS", "REFERENCE_STYLE", "SVG_HASHSALT", "envelope",
-           "new_figure", "save_figure"]
+__all__ = ["AXIS_COLORS", "COLORS", "DEFAULT_FORMATS", "FORMATS", "REFERENCE_STYLE",
+           "SVG_HASHSALT", "check_formats", "envelope", "new_figure", "save_figure"]
 
 FORMATS = ("png", "svg")
+# What the main job writes unless asked (--figure-format): the report shows the PNG; the
+# SVG of the default study's ten figures costs as much again to draw (about 4.5 CPU-s).
+DEFAULT_FORMATS = ("png",)
 COLORS = {"fsmc": "#d62728", "hybrid": "#1f77b4", "pd": "#2ca02c", "hybrid-sat": "#9467bd",
           "analytic": "#1f77b4", "mujoco": "#ff7f0e", "mujoco-fluid": "#8c564b"}
 AXIS_COLORS = {"x": "#1f77b4", "y": "#d62728"}  # x and y of one run, told apart by colour
@@ -58,19 +62,38 @@ def envelope(t: np.ndarray, y: np.ndarray, buckets: int = 600) -> tuple[np.ndarr
     return tt, yy
 
 
-def save_figure(fig: Figure, directory, name: str) -> list[Path]:
-    """Write ``name.png`` and ``name.svg`` under ``directory``, each whole or not at all.
+def save_figure(fig: Figure, directory, name: str,
+                formats: tuple[str, ...] = FORMATS) -> list[Path]:
+    """Write ``name.<format>`` under ``directory`` for each of ``formats`` (some of
+    :data:`FORMATS`, in that order: PNG and SVG by default), each whole or not at all.
 
     The same figure gives the same bytes on every call: no date or matplotlib version
     in the files' metadata, and the SVG's element ids hashed with a fixed salt
     (:data:`SVG_HASHSALT`) instead of a random one.
     """
+    formats = check_formats("formats", formats)
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     paths = []
-    for fmt in FORMATS:
+    for fmt in formats:
         path = d / f"{name}.{fmt}"
         with atomic_path(path) as tmp, matplotlib.rc_context({"svg.hashsalt": SVG_HASHSALT}):
             fig.savefig(tmp, format=fmt, metadata=_METADATA[fmt])
         paths.append(path)
     return paths
+
+
+def check_formats(field: str, formats) -> tuple[str, ...]:
+    """``formats`` as a tuple of distinct :data:`FORMATS` in their order; a ConfigError
+    naming ``field`` for anything else (an empty choice, an unknown or repeated one)."""
+    if isinstance(formats, str):
+        formats = (formats,)
+    try:
+        chosen = tuple(formats)
+    except TypeError:
+        chosen = None
+    if (not chosen or any(f not in FORMATS for f in chosen)
+            or len(set(chosen)) != len(chosen)):
+        raise ConfigError(field, formats, "one or more of " + ", ".join(FORMATS)
+                          + ", each once")
+    return tuple(f for f in FORMATS if f in chosen)

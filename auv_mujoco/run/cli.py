@@ -14,6 +14,8 @@ from auv_mujoco.clitools import CommandParser, comma_list, number
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import AUVError
+from auv_mujoco.figures.style import DEFAULT_FORMATS
+from auv_mujoco.figures.style import FORMATS as FIGURE_FORMATS
 from auv_mujoco.processes import MAX_WORKERS
 from auv_mujoco.render.settings import (
     CAMERAS,
@@ -142,6 +144,10 @@ def _output_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--video-each", action="store_true",
                    help="also render one video per run of the paper scenario")
     g.add_argument("--no-figures", action="store_true", help="draw no figures")
+    g.add_argument("--figure-format", type=_names(FIGURE_FORMATS), default=DEFAULT_FORMATS,
+                   metavar="FORMAT[,FORMAT...]",
+                   help="the figures' files: png, svg or png,svg (default png; the report "
+                        "shows the PNG, and the SVG costs as much again to draw)")
     g.add_argument("--format", choices=FORMATS, default="parquet",
                    help="each run's trajectory: parquet (trajectory.parquet, compact and "
                         "lossless), csv (trajectory.csv) or none (metrics only; the study's "
@@ -204,6 +210,8 @@ def check_conflicts(args: argparse.Namespace) -> None:
                               ("--render-workers", args.render_workers is not None)):
             if given:
                 raise AUVError(f"{option} conflicts with --no-video (which renders no video)")
+    if args.no_figures and args.figure_format != DEFAULT_FORMATS:
+        raise AUVError("--figure-format conflicts with --no-figures (which draws no figures)")
     if args.overwrite and args.out is None:
         raise AUVError("--overwrite needs --out (a new default directory has no earlier "
                        "results to replace)")

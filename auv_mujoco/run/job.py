@@ -60,6 +60,7 @@ class Job:
     video_each: bool
     quiet: bool
     format: str = "parquet"
+    figure_formats: tuple[str, ...] = ("png",)
     six_dof_format: str = "none"
     dof: int | None = None  # 3: the planar study only, 6: the 6-DOF study only, None: both
     lock: DirectoryLock | None = None
@@ -147,6 +148,7 @@ def prepare(args: argparse.Namespace) -> Job:
     lock = claim_directory(out, "--out", overwrite=args.overwrite)
     return Job(specs=specs, configs=configs, out=out, videos=videos, render=render,
                workers=workers, figures=not args.no_figures,
+               figure_formats=args.figure_format,
                video_each=args.video_each, quiet=args.quiet, lock=lock,
                format=args.format, six_dof_format=args.six_dof_format, dof=args.dof)
 
@@ -191,7 +193,8 @@ def _figures(job: Job, study: Study) -> dict[str, list[Path]]:
         return {}
     done = _timed(job, "figures")
     with _bar(job, len(FIGURES), "figures", "fig") as bar:
-        figures = make_figures(study, job.out / "figures", progress=lambda n: bar.update(1))
+        figures = make_figures(study, job.out / "figures", progress=lambda n: bar.update(1),
+                               formats=job.figure_formats)
     done()
     return figures
 
