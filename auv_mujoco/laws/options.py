@@ -3,8 +3,9 @@ the integer codes the compiled laws compare (a choice's index in its tuple)."""
 
 from __future__ import annotations
 
-__all__ = ["ATTITUDE_MODES", "CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS", "HOLD",
-           "HYBRID_SIGNS", "KINDS", "MUJOCO", "OK", "PD", "REFERENCE_KINDS", "RESTORING", "SAT",
+__all__ = ["ATTITUDE_MODES", "CAPUTO", "CONTINUOUS", "DISCRETE", "EQUIVALENT_FORMS",
+           "HELIX", "HOLD", "HYBRID_SIGNS", "KINDS", "LAWNMOWER", "MUJOCO", "OK", "PD",
+           "REFERENCE_KINDS", "RESTORING", "SAT",
            "SINE", "STATE", "STATUS", "SURFACES", "SWITCHING", "TAU", "YAW_MODES", "code"]
 
 SURFACES = ("rl", "caputo")
@@ -14,7 +15,7 @@ YAW_MODES = ("free", "hold")
 ATTITUDE_MODES = ("pd", "restoring")  # depth, roll and pitch of the 6-DOF vehicle
 SWITCHING = ("sign", "sat")
 KINDS = ("pd", "sliding")  # the law family of a controller
-REFERENCE_KINDS = ("sine", "circle")
+REFERENCE_KINDS = ("sine", "circle", "helix", "lawnmower")
 STATUS = ("ok", "state", "tau", "mujoco")  # how a compiled block ended
 
 
@@ -31,4 +32,5 @@ RESTORING = code(ATTITUDE_MODES, "restoring")
 SAT = code(SWITCHING, "sat")
 PD = code(KINDS, "pd")
 SINE = code(REFERENCE_KINDS, "sine")
+HELIX, LAWNMOWER = (code(REFERENCE_KINDS, name) for name in ("helix", "lawnmower"))
 OK, STATE, TAU, MUJOCO = (code(STATUS, name) for name in STATUS)

@@ -23,9 +23,12 @@ __all__ = ["GLArrays", "LawParams", "Limits", "MEMORY_DTYPE", "PathParams", "Veh
 
 # Mass terms m_u, m_v, m_r and the damping d_i = lin_i + quad_i |nu_i| (Table 1, Eq. 2).
 Vehicle = namedtuple("Vehicle", "m_u m_v m_r lin_u lin_v lin_r quad_u quad_v quad_r")
-# A reference path (Section 6): sine (amplitudes, omega) or circle (radius, omega, centre).
-PathParams = namedtuple("PathParams",
-                        "kind amplitude_x amplitude_y omega radius center_x center_y")
+# A reference path (Section 6): sine (amplitudes, omega) or circle (radius, omega, centre);
+# in depth, helix (the sine's amplitudes and omega, depth, omega_z) or lawnmower (speed,
+# leg_length, spacing, depth).
+PathParams = namedtuple("PathParams", "kind amplitude_x amplitude_y omega radius center_x "
+                        "center_y depth omega_z speed leg_length spacing",
+                        defaults=(0.0,) * 5)  # a path in the plane needs no depth fields
 # Gains (floats) and option codes (ints) of one law; see ControllerGains for the meaning.
 LawParams = namedtuple("LawParams", [
     "dt", "alpha", "mu", "h_mu", "ks_x", "ks_y", "k1_x", "k1_y", "k2_x", "k2_y", "k3_x",
