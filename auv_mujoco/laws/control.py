@@ -18,7 +18,11 @@ from __future__ import annotations
 
 import math
 
+from auv_mujoco.laws.free import M_U, M_V, M_W
+from auv_mujoco.laws.free import cross as free_cross
+from auv_mujoco.laws.free import forces as free_forces
 from auv_mujoco.laws.free import state_ok as free_state_ok
+from auv_mujoco.laws.free import to_body as free_to_body
 from auv_mujoco.laws.gl import gl_pending, gl_push
 from auv_mujoco.laws.jit import law
 from auv_mujoco.laws.options import (
@@ -36,7 +40,8 @@ from auv_mujoco.laws.options import (
 from auv_mujoco.laws.planar import earth_a0, state_ok, to_body
 from auv_mujoco.laws.reference import reference_xy
 
-__all__ = ["a_continuous", "a_discrete", "a_paper", "attitude_tau", "clip", "hybrid_force",
+__all__ = ["a_continuous", "a_discrete", "a_paper", "attitude_tau", "clip",
+           "free_sliding_force", "hybrid_force",
            "offset", "pd_tau", "recorded_tau", "recorded_tau_free", "sign", "sliding_force",
            "sliding_tau", "surface", "switching_force", "tau", "to_body", "tracking",
            "yaw_and_limits", "yaw_hold"]
@@ -176,6 +181,22 @@ def sliding_force(x, p, law, ex, ey, edx, edy, sx, sy, ax, ay):
     qx, qy = ax - a0x, ay - a0y
     return (p.m_u * (c * qx + s * qy) + (c * fx + s * fy),
             p.m_v * (-s * qx + c * qy) + (-s * fx + c * fy))
+
+
+@law
+def free_sliding_force(p, R, u, v, w, wp, wq, wr, ax, ay, az, fx, fy, fz):
+    """(X, Y, Z) of the sliding laws in three dimensions on the free vehicle, body frame:
+    ``tau_1 = M_1 (R^T A - w x v) - f_1 + R^T F`` for the commanded earth-frame
+    acceleration ``A`` and the earth-frame switching and hybrid force ``F``, with the
+    nominal 6-DOF model's force ``f_1`` in still water (:func:`~.free.forces`; ``p`` its
+    float vector, ``R`` the attitude, ``(u, v, w, wp, wq, wr)`` the body velocity); so
+    that ``R (M_1^-1 (f_1 + tau_1) + w x v) = A + R M_1^-1 R^T F``."""
+    f_x, f_y, f_z, _, _, _ = free_forces(p, R, u, v, w, wp, wq, wr, 0.0, 0.0)
+    c0, c1, c2 = free_cross(wp, wq, wr, u, v, w)
+    b0, b1, b2 = free_to_body(R, ax, ay, az)
+    g0, g1, g2 = free_to_body(R, fx, fy, fz)
+    return (p[M_U] * (b0 - c0) - f_x + g0, p[M_V] * (b1 - c1) - f_y + g1,
+            p[M_W] * (b2 - c2) - f_z + g2)
 
 
 @law
