@@ -128,9 +128,9 @@ def _complete_count(db: Path) -> int:
         return 0
 
 
-def test_default_storage_is_a_sqlite_file_in_out(tmp_path):
+def test_default_storage_is_a_journal_file_in_out(tmp_path):
     assert TuneSpec(out=tmp_path / "new").storage_url == \
-        f"sqlite:///{tmp_path / 'new' / 'study.db'}"
+        f"journal:{tmp_path / 'new' / 'study.journal'}"
     assert TuneSpec(out=tmp_path, storage="journal:x.journal").storage_url == \
         "journal:x.journal"
 
@@ -157,6 +157,7 @@ def test_resume_after_sigkill_is_exact(tmp_path, capsys):
     assert 5 <= len(before) < 30
     done = subprocess.run(_cli(out, 30), cwd=ROOT, capture_output=True, text=True,
                           timeout=120)  # no --storage: the SQLite study already there
+    # (an --out holding a study.db and no journal goes on with it)
     assert done.returncode == 0, done.stderr
     after = _finished(_study(spec))
     assert len(after) == 30
@@ -190,8 +191,8 @@ def test_config_file_ranges_and_unknown_keys(tmp_path, capsys):
                     'K_s = [100.0, 3000.0]\n[tune.fixed]\nmu = 1.5\n')
     from auv_mujoco.tune.cli import build_parser, spec_from_args
 
-    spec = spec_from_args(build_parser().parse_args(["--config", str(good)]))
-    assert spec.seeds == (0, 1) and dict(spec.fixed) == {"mu": 1.5}
+    spec, out_given = spec_from_args(build_parser().parse_args(["--config", str(good)]))
+    assert spec.seeds == (0, 1) and dict(spec.fixed) == {"mu": 1.5} and not out_given
     assert spec.space.names == ("K_s", "alpha", "switching", "boundary_layer")
     bad = tmp_path / "bad.toml"
     bad.write_text("[tune]\ntrails = 10\n")
@@ -357,7 +358,7 @@ def test_the_default_out_is_a_new_directory_each_time_like_the_main_jobs(tmp_pat
     assert main([*args, "--family", "fsmc"]) == 0
     made = sorted((tmp_path / "runs").iterdir())
     assert len(made) == 2 and all(d.name.startswith("tune-") for d in made)
-    assert all((d / "report.html").is_file() and (d / "study.db").is_file() for d in made)
+    assert all((d / "report.html").is_file() and (d / "study.journal").is_file() for d in made)
     out = capsys.readouterr().out
     assert f"report: {Path('runs') / made[0].name / 'report.html'}" in out
     capsys.readouterr()

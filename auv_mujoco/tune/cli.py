@@ -3,12 +3,13 @@
 Each trial draws the gains of one controller family, simulates the scenario(s) and
 measures three objectives, all minimised: tracking (RMS |e| after the transient [m]),
 chattering (RMS of tau above 5 Hz [N]) and effort (RMS tau [N]). The study lives in an
-Optuna storage (a SQLite file by default, OUT/study.db; any Optuna RDB URL, or
-journal:PATH, the fastest on one machine): --trials is the study's total, so rerunning with
-the same --out continues a stopped or killed study to exactly that many finished trials,
-recomputing nothing (without --out each job makes a new runs/tune-<timestamp>). --workers
-processes share the storage; several machines can run the same command against one
-server database (--storage postgresql://..., each machine with its own --seed). At the
+Optuna storage (by default the journal file OUT/study.journal, the fastest for the
+processes of one machine; a SQLite file or another Optuna RDB URL with --storage):
+--trials is the study's total, so rerunning with the same --out continues a stopped or
+killed study to exactly that many finished trials, recomputing nothing (without --out
+each job makes a new runs/tune-<timestamp>). --workers processes share the storage;
+several machines can run the same command against one server database (--storage
+postgresql://..., each machine with its own --seed). At the
 end OUT holds the Pareto set (pareto.csv, pareto.parquet), every trial (trials.csv,
 trials.parquet), figures/, report.md and report.html (section "Which gains?": the
 verdict on the paper's gains and the best chattering-free hybrid re-run on MuJoCo) and
@@ -27,6 +28,7 @@ import argparse
 import dataclasses
 import os
 import sys
+import textwrap
 import time
 from pathlib import Path
 
@@ -52,15 +54,24 @@ from auv_mujoco.validation import MAX_NESTING, check_nesting, closest_name
 __all__ = ["build_parser", "main", "spec_from_args"]
 
 D = TuneSpec()
+FILE_KEYS = frozenset(TuneSpec.__dataclass_fields__)  # what a [tune] table may hold
+TABLE_KEYS = ("ranges", "fixed", "perturb")  # each a sub-table
+SCALAR_KEYS = FILE_KEYS - {*TABLE_KEYS, "confirm"}
+CONFIG_TEXT = textwrap.fill(
+    f"config file: a [tune] table with the keys {', '.join(sorted(SCALAR_KEYS))} (each "
+    "the long option of that name, underscores for dashes; objectives and noise lists, "
+    "seeds a list or a string like --seeds), confirm = true|false (false: as "
+    "--no-confirm), and the sub-tables [tune.ranges] (as --range: name = [low, high] or "
+    '[low, high, "log"|"linear"]), [tune.fixed] (as --fix: name = value) and '
+    "[tune.perturb] (as --perturb: field = relative change); --config, --report-only and "
+    "--no-progress are command-line options only. Options given on the command line "
+    "override the file.", width=86, break_on_hyphens=False)
 EPILOG = f"""\
 search space (defaults; each holds the paper's value):
   {"; ".join(f"{n} {p.text()}" for n, p in PARAMETERS.items())}
   families: {"; ".join(f"{f}: {', '.join(n)}" for f, n in FAMILIES.items())}
 
-config file: a [tune] table whose keys are the long options (underscores for dashes),
-with sub-tables [tune.ranges] (name = [low, high] or [low, high, "log"|"linear"]),
-[tune.fixed] (name = value) and [tune.perturb] (field = relative change); options
-given on the command line override the file.
+{CONFIG_TEXT}
 
 exit status: 0 the study holds its total; 1 it failed while running (storage lost,
 a worker died, an output could not be written); 2 bad input (nothing was run);
@@ -90,12 +101,14 @@ def build_parser() -> argparse.ArgumentParser:
     add("--seed", type=number("int", 0), help=f"sampler seed (default {D.seed})")
     add("--population", type=number("int", 2),
         help=f"NSGA-II population size (default {D.population})")
-    add("--storage", metavar="URL", help="an Optuna RDB URL (sqlite:///FILE, "
-        "postgresql://...) or journal:PATH (a local journal file, the fastest on one "
-        "machine) (default sqlite:///OUT/study.db)")
+    add("--storage", metavar="URL", help="journal:PATH (a local journal file, the "
+        "fastest for the processes of one machine) or an Optuna RDB URL (sqlite:///FILE, "
+        "a file any SQLite tool reads; postgresql://..., shared by several machines) "
+        "(default journal:OUT/study.journal; an OUT holding a study.db from an earlier "
+        "version and no journal goes on with that file)")
     add("--study", metavar="NAME", help="study name in the storage (default: the family)")
-    add("--out", type=path_text, help="output directory, and its study.db unless --storage "
-        "is given (default: a new runs/tune-<timestamp>, like the main job's; give --out "
+    add("--out", type=path_text, help="output directory, and its study.journal unless "
+        "--storage is given (default: a new runs/tune-<timestamp>, like the main job's; give --out "
         "to continue a study)")
     add("--engine", help=f"analytic or mujoco (default {D.engine})")
     add("--duration", type=number("float", 0.0, strict=True),
@@ -119,9 +132,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-_FILE_KEYS = {f for f in TuneSpec.__dataclass_fields__}
-
-
 def _load_file(path: str) -> dict:
     data = read_toml(path)
     for table in data:
@@ -131,12 +141,12 @@ def _load_file(path: str) -> dict:
     out = {}
     for key, value in tune.items():
         check_nesting(f"{path}: [tune] {key}", value, MAX_NESTING)
-        if key not in _FILE_KEYS:
-            close = closest_name(key, sorted(_FILE_KEYS))
+        if key not in FILE_KEYS:
+            close = closest_name(key, sorted(FILE_KEYS))
             raise ConfigError(f"{path}: [tune] {key}", value, "one of "
-                              + ", ".join(sorted(_FILE_KEYS))
+                              + ", ".join(sorted(FILE_KEYS))
                               + (f" (did you mean {close!r}?)" if close else ""))
-        if key in ("ranges", "fixed", "perturb") and not isinstance(value, dict):
+        if key in TABLE_KEYS and not isinstance(value, dict):
             raise ConfigError(f"{path}: [tune.{key}]", value, "a table of name = value")
         if key == "seeds" and isinstance(value, str):
             value = parse_seeds(f"{path}: [tune] seeds", value)
@@ -177,7 +187,11 @@ def _fixed(texts: list[str]) -> dict:
     return out
 
 
-def spec_from_args(args) -> TuneSpec:
+def spec_from_args(args) -> tuple[TuneSpec, bool]:
+    """The study of the parsed ``args`` (and their ``--config`` file), and whether its
+    output directory was given (``--out`` or the file's ``out``): without it the
+    spec's ``out`` is a placeholder, replaced by a new directory before the study
+    runs (:func:`_with_new_out`)."""
     kwargs = _load_file(args.config) if args.config else {}
     flags = {"family": args.family, "objectives": parse_names("--objectives", args.objectives),
              "trials": args.trials, "workers": args.workers, "sampler": args.sampler,
@@ -196,27 +210,25 @@ def spec_from_args(args) -> TuneSpec:
                                  for t in args.perturb)
     if args.no_confirm:
         kwargs["confirm"] = False
-    args.default_out = "out" not in kwargs  # neither --out nor the file's [tune] out
-    return TuneSpec(**kwargs)
+    return TuneSpec(**kwargs), "out" in kwargs
 
 
-def _check_report_only(spec: TuneSpec, args) -> None:
+def _check_report_only(spec: TuneSpec, args, out_given: bool) -> None:
     """``--report-only`` needs the study to report: ``--out`` or ``--storage``."""
-    if args.report_only and spec.storage is None and getattr(args, "default_out", False):
+    if args.report_only and spec.storage is None and not out_given:
         raise ConfigError("--report-only", True, "--out DIR (or --storage URL) naming the "
                           "study to report: without them the job makes a new, empty "
                           "directory")
 
 
-def _with_new_out(spec: TuneSpec, args) -> TuneSpec:
+def _with_new_out(spec: TuneSpec, out_given: bool) -> TuneSpec:
     """With no ``--out``, a new ``runs/tune-<timestamp>`` (made once every check has
     passed): a second study never replaces the first one's report."""
-    if not getattr(args, "default_out", False):
+    if out_given:
         return spec
     from auv_mujoco.outputs import new_default_directory
 
     out = new_default_directory(Path("runs"), "tune-" + time.strftime("%Y%m%d-%H%M%S"))
-    args.out = str(out)
     return dataclasses.replace(spec, out=out)
 
 
@@ -228,13 +240,15 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     with InterruptWatch() as watch:
-        try:
-            return _tune(args)
-        except KeyboardInterrupt:
-            print("interrupted: finished trials are kept; rerun with --out "
-                  f"{getattr(args, 'out', None) or TuneSpec().out} to "
-                  "continue the study", file=sys.stderr)
-            return watch.status
+        return _tune(args, watch)
+
+
+def _interrupted(out: Path | None, watch: InterruptWatch) -> int:
+    """One line for an interrupted job (its finished trials are kept)."""
+    where = (f"rerun with --out {out} to continue the study" if out is not None
+             else "nothing had started")
+    print(f"interrupted: finished trials are kept; {where}", file=sys.stderr)
+    return watch.status
 
 
 def _error(exc: BaseException, status: int) -> int:
@@ -254,24 +268,26 @@ def _new_file_in_out(spec) -> bool:
     return local.resolve().parent == out or out in local.resolve().parents
 
 
-def _tune(args) -> int:
+def _tune(args, watch: InterruptWatch) -> int:
     from auv_mujoco.outputs import claim_directory
     from auv_mujoco.tune.driver import load_or_create, quiet_optuna, run_study, stored_study
     from auv_mujoco.tune.report import write_outputs
     from auv_mujoco.tune.storage import open_storage, storage_errors
 
     try:
-        spec = spec_from_args(args)
-        _check_report_only(spec, args)
+        spec, out_given = spec_from_args(args)
+        _check_report_only(spec, args, out_given)
         if spec.storage is not None and not _new_file_in_out(spec):
             # identified before --out is created (a file in the --out a new job creates
             # cannot exist yet: it is opened once --out is there)
             with quiet_optuna(), storage_errors(spec.storage_url):
                 open_storage(spec.storage_url)
-        spec = _with_new_out(spec, args)
+        spec = _with_new_out(spec, out_given)
         lock = claim_directory(spec.out, "--out", reuse=True)
     except (AUVError, OSError) as exc:
         return _error(exc, 2)
+    except KeyboardInterrupt:
+        return _interrupted(None, watch)
     try:
         try:
             with quiet_optuna(), storage_errors(spec.storage_url):
@@ -288,6 +304,8 @@ def _tune(args) -> int:
             summary = write_outputs(study, spec)
     except (AUVError, OSError, RuntimeError) as exc:
         return _error(exc, 1)
+    except KeyboardInterrupt:
+        return _interrupted(spec.out, watch)
     finally:
         lock.release()
     _print_summary(spec, summary, run)

@@ -8,9 +8,9 @@ Three groups of fields:
   combined by ``aggregate`` (``mean`` or ``worst``);
 - how: ``sampler`` (``nsga2``, ``tpe``), ``seed``, ``population``, ``trials`` (the
   study's total), ``workers`` (at most :data:`WORKERS_PER_CPU` per CPU of this
-  machine), ``storage`` (an Optuna RDB URL, default the SQLite file
-  ``out/study.db``, or ``journal:PATH``, a local journal file), ``study`` (its name in
-  the storage),
+  machine), ``storage`` (default the journal file ``out/study.journal``, see
+  :func:`auv_mujoco.tune.storage.default_storage`; ``journal:PATH``, or an Optuna RDB
+  URL: ``sqlite:///FILE``, ``postgresql://...``), ``study`` (its name in the storage),
   ``out``, ``confirm`` (re-run the best chattering-free hybrid on MuJoCo).
 
 The first two groups are the study's *definition*: stored with the study, and a rerun
@@ -177,11 +177,14 @@ class TuneSpec:
 
     @property
     def storage_url(self) -> str:
-        """``storage``, else the SQLite file ``out/study.db`` (``journal:PATH`` is the
-        faster storage for the processes of one machine: docs/tuning.md)."""
+        """``storage``, else the default of ``out``: the journal file
+        ``out/study.journal``, or the ``out/study.db`` an earlier version left there
+        (:func:`auv_mujoco.tune.storage.default_storage`)."""
         if self.storage is not None:
             return self.storage
-        return "sqlite:///" + str(self.out / "study.db")
+        from auv_mujoco.tune.storage import default_storage
+
+        return default_storage(self.out)
 
     @property
     def storage_shown(self) -> str:

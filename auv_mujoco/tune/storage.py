@@ -11,6 +11,9 @@
   An unreachable or malformed URL is a ConfigError naming ``--storage``.
 - ``journal:PATH`` (or a path ending ``.journal``) is an Optuna ``JournalStorage`` on a
   local append-only file, for the processes of one machine (:mod:`.journal`).
+- :func:`default_storage`: the storage of a study given none, the journal file
+  ``OUT/study.journal``; an ``OUT`` holding a ``study.db`` (the SQLite default of
+  earlier versions) and no journal keeps that file, so its study resumes.
 - :func:`counted` is the study's progress toward its total: trials complete, failed
   with a reason (a measured failure), running or waiting; a trial failed without a
   reason (interrupted, stale) does not count, its re-queued copy does.
@@ -39,8 +42,9 @@ from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.tune.journal import JOURNAL_START, journal_path, open_journal
 from auv_mujoco.tune.masking import masked, scrubbed
 
-__all__ = ["FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S", "StorageError", "check_storage_file",
-           "counted", "fail_and_requeue", "finished", "may_ask", "open_storage", "sqlite_path",
+__all__ = ["DEFAULT_FILE", "EARLIER_DEFAULT_FILE", "FAILURE_ATTR", "GRACE_S", "HEARTBEAT_S",
+           "StorageError", "check_storage_file", "counted", "default_storage",
+           "fail_and_requeue", "finished", "may_ask", "open_storage", "sqlite_path",
            "storage_errors"]
 
 HEARTBEAT_S = 1
@@ -49,6 +53,8 @@ FAILURE_ATTR = "failure"
 BUSY_TIMEOUT_S = 60.0
 SQLITE_HEADER = b"SQLite format 3\x00"
 OPTUNA_TABLES = ("studies", "trials")  # in every Optuna RDB schema
+DEFAULT_FILE = "study.journal"  # in --out: the storage given no --storage
+EARLIER_DEFAULT_FILE = "study.db"  # in --out: the SQLite default of earlier versions
 
 
 class StorageError(AUVError, RuntimeError):
@@ -140,6 +146,28 @@ def check_storage_file(url: str, path: Path, kind: str) -> None:
         raise ConfigError("--storage", masked(url), f"an Optuna study database ({path} is another "
                           f"program's SQLite database, with tables "
                           f"{', '.join(sorted(tables)[:5])})")
+
+
+def default_storage(out: Path) -> str:
+    """The storage URL of a study in ``out`` given no ``--storage``: the journal file
+    ``journal:OUT/study.journal``, except that an ``out`` holding a non-empty
+    ``study.db`` (the default of earlier versions) and no journal keeps that SQLite
+    file, so the study in it resumes. Both files there is a ConfigError naming
+    ``--storage``: which one holds the study is for the user to say."""
+    out = Path(out)
+    journal, earlier = out / DEFAULT_FILE, out / EARLIER_DEFAULT_FILE
+    try:
+        has_earlier = earlier.is_file() and earlier.stat().st_size > 0
+        has_journal = journal.exists()
+    except OSError:  # an unreadable --out: refused where it is opened
+        has_earlier = has_journal = False
+    if not has_earlier:
+        return f"journal:{journal}"
+    if has_journal:
+        raise ConfigError("--storage", None, f"the storage to use: {out} holds both "
+                          f"{EARLIER_DEFAULT_FILE} and {DEFAULT_FILE}; give --storage "
+                          f"sqlite:///{earlier} or --storage journal:{journal}")
+    return f"sqlite:///{earlier}"
 
 
 def sqlite_path(url: str) -> Path | None:
