@@ -1,8 +1,9 @@
 """Tuning throughput: trials per second and the share of wall time inside simulation.
 
 A hybrid study at 20 s simulated per trial (the tuner's default scenario), on a fresh
-storage of each kind the tuner supports on one machine (a journal file, ``--storage
-journal:PATH``, and the default SQLite file), in this process (``--workers 0``) and with
+storage of each kind the tuner supports on one machine (the default, a journal file
+``OUT/study.journal``, and a SQLite file, ``--storage sqlite:///OUT/study.db``), in this
+process (``--workers 0``) and with
 1 and 2 worker processes. For each it prints trials/s, the share of the workers' wall
 time spent inside simulate() (the rest is Optuna's sampler and storage, the objectives,
 process start-up and the claim lock), the overhead per trial, the share of the workers'
@@ -28,13 +29,14 @@ from auv_mujoco.tune.spec import TuneSpec
 
 AIM = 0.90
 STORAGES = ("journal", "sqlite")
+LABELS = {"journal": "journal (default)", "sqlite": "SQLite"}
 
 
 def measure(trials: int, workers: int, duration: float, root: Path, storage: str,
             seeds=(0,)):
     out = root / f"{storage}-w{workers}-s{len(seeds)}-n{trials}"
     out.mkdir()
-    url = None if storage == "sqlite" else f"journal:{out / 'study.journal'}"  # None: default
+    url = None if storage == "journal" else f"sqlite:///{out / 'study.db'}"  # None: default
     spec = TuneSpec(trials=trials, workers=workers, duration=duration, confirm=False,
                     out=out, storage=url, seeds=seeds)
     start = time.perf_counter()
@@ -53,7 +55,7 @@ def row(label: str, run, wall: float, workers: int, sims: int) -> None:
     share = run.sim_share
     aim = "reached" if share >= AIM else ("reached after start-up" if steady >= AIM
                                           else "not reached")
-    print(f"{label:<24} {run.run:>5} trials in {wall:6.1f} s: {rate:6.2f} trials/s, "
+    print(f"{label:<34} {run.run:>5} trials in {wall:6.1f} s: {rate:6.2f} trials/s, "
           f"{100 * share:3.0f} % inside simulation ({1e3 * per_sim:4.0f} ms simulated "
           f"per trial in {sims} run(s), {1e3 * overhead:5.1f} ms overhead per trial); "
           f"{100 * steady:3.0f} % after {startup:.1f} s start-up; 1,000 trials "
@@ -75,16 +77,16 @@ def main() -> None:
                 spec, study, run, wall = measure(args.trials, workers, args.duration, root,
                                                  storage)
                 where = "in-process" if workers == 0 else f"{workers} worker(s)"
-                row(f"{storage}, {where}", run, wall, workers, 1)
+                row(f"{LABELS[storage]}, {where}", run, wall, workers, 1)
                 if storage == "journal" and workers == 1:
                     kept = spec, study
         seeds = tuple(range(5))
         _, _, run, wall = measure(max(10, args.trials // 4), 1, args.duration, root,
                                   "journal", seeds)
-        row("journal, 1, seeds 0:5", run, wall, 1, len(seeds))
+        row("journal (default), 1, seeds 0:5", run, wall, 1, len(seeds))
         if args.long:
             _, _, run, wall = measure(args.long, 2, args.duration, root, "journal")
-            row("journal, 2 (full study)", run, wall, 2, 1)
+            row("journal (default), 2 (full study)", run, wall, 2, 1)
             print(f"a {args.long}-trial hybrid study at {args.duration:g} s per trial on 2 "
                   f"workers took {wall / 60:.1f} min (measured), {100 * run.sim_share:.0f} % "
                   f"of it inside simulation", flush=True)
