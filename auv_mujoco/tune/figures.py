@@ -2,29 +2,36 @@
 
 - ``front.png``: every 2-D projection of the objectives (log-log): all complete trials,
   the Pareto set, the paper's gains (a star) and the four baselines;
-- ``hypervolume.png``: the hypervolume of the front over trials (Optuna's
-  ``plot_hypervolume_history``), on the study's log10 values with the reference point
-  half a decade beyond the worst complete trial on each objective.
+- ``hypervolume.png``: the hypervolume of the front over trials (Optuna's own
+  hypervolume, the measure of its ``plot_hypervolume_history``), on the study's log10
+  values with the reference point half a decade beyond the worst complete trial on each
+  objective.
+
+Both are drawn in the package's figure style (:mod:`auv_mujoco.figures.style`: the Agg
+canvas, never ``pyplot``, whose global style Optuna's own plot would change; constrained
+layout, so no title or label is cut off) and carry no date or version in their metadata.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-import warnings
 from pathlib import Path
 
+import numpy as np
+
+from auv_mujoco.figures.style import COLORS, new_figure
 from auv_mujoco.io import atomic_path
 from auv_mujoco.tune.objectives import LABELS
 
-__all__ = ["hypervolume_reference", "write_figures"]
+__all__ = ["hypervolume_history", "hypervolume_reference", "write_figures"]
 
 MARKERS = {"FSMC": "s", "hybrid (paper's sign)": "*", "hybrid, boundary layer": "D", "PD": "^"}
 
 
 def _save(fig, path: Path) -> Path:
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
+        fig.savefig(tmp, format="png", metadata={"Software": None})  # same bytes each time
     return path
 
 
@@ -34,17 +41,15 @@ def _finite(rows, a, b):
 
 
 def front_figure(trials, front, base: dict, names, paper_label: str):
-    from matplotlib.figure import Figure
-
     pairs = list(itertools.combinations(names, 2))
-    fig = Figure(figsize=(5.0 * len(pairs), 4.4), layout="constrained")
-    axes = fig.subplots(1, len(pairs), squeeze=False)[0]
+    fig, axes = new_figure(1, len(pairs), width=5.0 * len(pairs), row_height=3.8)
+    axes = axes[0]
     for ax, (a, b) in zip(axes, pairs, strict=True):
         rows = _finite(trials, a, b)
         ax.scatter([r[a] for r in rows], [r[b] for r in rows], s=8, c="0.75",
                    label="trials")
         rows = sorted(_finite(front, a, b), key=lambda r: r[a])
-        ax.scatter([r[a] for r in rows], [r[b] for r in rows], s=16, c="tab:blue",
+        ax.scatter([r[a] for r in rows], [r[b] for r in rows], s=16, c=COLORS["hybrid"],
                    label="Pareto set")
         for label, values in base.items():
             if "failure" in values or not (values[a] > 0 and values[b] > 0):
@@ -64,10 +69,45 @@ def front_figure(trials, front, base: dict, names, paper_label: str):
 
 
 def hypervolume_reference(study) -> list[float] | None:
+    """Half a decade beyond the worst complete trial on each (log10) objective."""
     values = [t.values for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
     if not values:
         return None
     return [max(v[i] for v in values) + 0.5 for i in range(len(values[0]))]
+
+
+def hypervolume_history(study, reference) -> tuple[list[int], list[float]]:
+    """Trial numbers of the complete trials, in order, and the hypervolume (Optuna's
+    ``compute_hypervolume``) of the front of the complete trials up to each."""
+    from optuna._hypervolume import compute_hypervolume
+
+    ref = np.asarray(reference, dtype=float)
+    trials = sorted((t for t in study.get_trials(deepcopy=False)
+                     if t.state.name == "COMPLETE"), key=lambda t: t.number)
+    numbers, history, seen, volume = [], [], [], 0.0
+    for trial in trials:
+        point = np.asarray(trial.values, dtype=float)
+        old = np.asarray(seen).reshape(-1, ref.size)
+        seen.append(point)
+        if np.all(point <= ref) and not np.any(np.all(old <= point, axis=1)):
+            inside = np.asarray(seen)
+            volume = float(compute_hypervolume(inside[np.all(inside <= ref, axis=1)], ref))
+        numbers.append(trial.number)
+        history.append(volume)
+    return numbers, history
+
+
+def hypervolume_figure(study, reference):
+    numbers, history = hypervolume_history(study, reference)
+    fig, axes = new_figure(1, 1, width=7.0, row_height=3.6)
+    ax = axes[0, 0]
+    ax.step(numbers, history, where="post", color=COLORS["hybrid"], marker="o", markersize=2)
+    ax.set_xlabel("trial")
+    ax.set_ylabel(f"hypervolume [decade$^{{{len(reference)}}}$]")
+    ax.grid(True, alpha=0.3)
+    ax.set_title("Hypervolume of the front (log10 objectives)\nreference point "
+                 + ", ".join(f"{r:.2f}" for r in reference), fontsize=10)
+    return fig
 
 
 def write_figures(study, trials, front, base, names, paper_label, directory) -> list[Path]:
@@ -79,19 +119,5 @@ def write_figures(study, trials, front, base, names, paper_label, directory) -> 
     reference = hypervolume_reference(study)
     if reference is None:
         return paths
-    import matplotlib.pyplot as plt
-    import optuna
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        ax = optuna.visualization.matplotlib.plot_hypervolume_history(study, reference)
-    ax.set_title("Hypervolume of the front (log10 objectives), reference "
-                 + ", ".join(f"{r:.2f}" for r in reference))
-    fig = ax.figure
-    fig.set_size_inches(7.0, 4.2)
-    fig.tight_layout()
-    try:
-        paths.append(_save(fig, directory / "hypervolume.png"))
-    finally:
-        plt.close(fig)
+    paths.append(_save(hypervolume_figure(study, reference), directory / "hypervolume.png"))
     return paths
