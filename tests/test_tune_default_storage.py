@@ -15,9 +15,9 @@ import numpy as np
 import optuna
 import pytest
 
-from auv_mujoco.tune import tune
 from auv_mujoco.tune import trial as trial_module
-from auv_mujoco.tune.cli import FILE_KEYS, build_parser, main, spec_from_args
+from auv_mujoco.tune import tune
+from auv_mujoco.tune.cli import build_parser, main, spec_from_args
 from auv_mujoco.tune.spec import TuneSpec
 from auv_mujoco.tune.storage import finished, open_storage
 
@@ -85,7 +85,7 @@ def test_an_out_holding_both_default_storages_is_one_line(tmp_path, capsys, fake
 def _help_keys() -> set[str]:
     text = " ".join(build_parser().format_help().split())
     listed = re.search(r"a \[tune\] table with the keys ([a-z_, ]+) \(", text)
-    assert listed, text
+    assert listed, "--help lists no [tune] keys"
     keys = {k.strip() for k in listed.group(1).split(",")}
     tables = set(re.findall(r"\[tune\.([a-z]+)\]", text))
     flags = {"confirm"} if "confirm = true|false" in text else set()
@@ -102,7 +102,7 @@ VALUES = {"family": '"pd"', "objectives": '["tracking", "effort"]', "engine": '"
 
 
 def test_help_names_exactly_the_config_keys_the_reader_accepts(tmp_path):
-    assert _help_keys() == set(FILE_KEYS) == set(VALUES)
+    assert _help_keys() == set(TuneSpec.__dataclass_fields__) == set(VALUES)
     path = tmp_path / "all.toml"
     path.write_text("[tune]\n" + "".join(f"{k} = {v}\n" for k, v in VALUES.items()))
     spec, out_given = spec_from_args(build_parser().parse_args(["--config", str(path)]))
@@ -126,8 +126,12 @@ def test_spec_from_args_returns_the_spec_and_leaves_the_arguments_alone():
 def test_hypervolume_is_optunas_and_the_figure_leaves_pyplot_alone(tmp_path):
     from optuna.visualization._hypervolume_history import _get_hypervolume_history_info
 
-    from auv_mujoco.tune.figures import hypervolume_figure, hypervolume_history, \
-        hypervolume_reference, write_figures
+    from auv_mujoco.tune.figures import (
+        hypervolume_figure,
+        hypervolume_history,
+        hypervolume_reference,
+        write_figures,
+    )
 
     optuna.logging.set_verbosity(optuna.logging.ERROR)
     rng = np.random.default_rng(1)
