@@ -78,7 +78,7 @@ class LocalJournal:
     an ``fsync`` is 1-5 ms, a tenth of a 20 s trial's simulation. :meth:`sync` flushes
     what is pending now (the driver calls it as each worker ends). A killed process
     loses nothing it wrote (the kernel holds it); a power cut can lose the trials that
-    were running and those finished in the last :data:`SYNC_S`, as the default SQLite
+    were running and those finished in the last :data:`SYNC_S`, as a SQLite
     file in WAL mode with ``synchronous=NORMAL`` loses its last commits. A line cut
     short (a power cut during a write) is dropped when the file is next opened."""
 
