@@ -308,7 +308,10 @@ def _tune(args, watch: InterruptWatch) -> int:
         return _interrupted(spec.out, watch)
     finally:
         lock.release()
-    _print_summary(spec, summary, run)
+    try:
+        _print_summary(spec, summary, run)
+    except KeyboardInterrupt:
+        return _interrupted(spec.out, watch)
     return 0
 
 
