@@ -13,9 +13,10 @@ from __future__ import annotations
 
 import dataclasses
 
+from auv_mujoco.actuation.layout import FREE_LAYOUT, PLANAR_LAYOUT, ThrusterLayout
 from auv_mujoco.params import AUVParams
 
-__all__ = ["ETA_NAMES", "FAMILY_SLOTS", "NU_NAMES", "TAU_NAMES", "Vehicle"]
+__all__ = ["ETA_NAMES", "FAMILY_LAYOUTS", "FAMILY_SLOTS", "NU_NAMES", "TAU_NAMES", "Vehicle"]
 
 ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
 NU_NAMES = ("u", "v", "w", "p", "q", "r")
@@ -23,6 +24,8 @@ TAU_NAMES = ("X", "Y", "Z", "K", "M", "N")
 # The dynamics families the engines step, and the slots each moves (a family not here is
 # refused by the engines, with the families they know).
 FAMILY_SLOTS = {"planar": (0, 1, 5), "free": (0, 1, 2, 3, 4, 5)}
+# The thruster layout a vehicle of each family has when it names none.
+FAMILY_LAYOUTS = {"planar": PLANAR_LAYOUT, "free": FREE_LAYOUT}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,7 +51,10 @@ class Vehicle:
     body with quaternion attitude, :mod:`auv_mujoco.laws.free`), the kind of MJCF joints
     it moves on (planar: one slide or hinge per slot, qpos = eta; free: one free joint,
     the position then the unit quaternion (w, x, y, z) of the ZYX Euler angles)
-    and the compiled kernels that step it.
+    and the compiled kernels that step it;
+    ``thrusters``: its :class:`~auv_mujoco.actuation.ThrusterLayout`, what
+    ``simulate(..., actuators="thrusters")`` drives (None: its family's default,
+    :data:`FAMILY_LAYOUTS`); it must be able to push every degree of freedom in ``slots``.
     """
 
     name: str
@@ -64,6 +70,7 @@ class Vehicle:
     description: str = ""
     defaults: AUVParams = AUVParams()
     family: str = "planar"
+    thrusters: ThrusterLayout | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -84,6 +91,12 @@ class Vehicle:
             raise ValueError(f"vehicle {self.name!r}: fluid_params must be among params")
         if not isinstance(self.defaults, AUVParams):
             raise ValueError(f"vehicle {self.name!r}: defaults must be an AUVParams")
+        if self.thrusters is None:
+            object.__setattr__(self, "thrusters", FAMILY_LAYOUTS.get(self.family))
+        if self.thrusters is not None:
+            if not isinstance(self.thrusters, ThrusterLayout):
+                raise ValueError(f"vehicle {self.name!r}: thrusters must be a ThrusterLayout")
+            self.thrusters.check_axes(self.slots, f"vehicle {self.name!r}")
 
     def __repr__(self) -> str:
         """Short: the name and what selects its physics (the fields are attributes)."""
