@@ -45,7 +45,13 @@ class Result:
     """A closed-loop run: ``t (N,)`` [s]; ``eta`` earth frame and ``nu``, ``tau`` body
     frame, each ``(N, dof)`` with dof 3 or 6; ``eta_d (N, 3)`` earth frame (x_d, y_d,
     psi_d); ``metadata`` (controller, engine, scenario, parameters, versions,
-    ``wall_s``...). A field of another shape raises :class:`ConfigError` naming it."""
+    ``wall_s``...). A run with thrusters (``simulate(..., actuators="thrusters")``) also
+    has ``thrust`` (N, k) [N], the force each thruster gave over the step from each
+    sample, ``thrust_command`` (N, k) [N], what allocation asked of it, and ``unmet``
+    (N, dof), the wrench allocation could not deliver (``tau`` is then the wrench the
+    controller asked for); ``metadata["actuators"]`` the layout, its limits and the
+    faults. None for a run on ideal forces. A field of another shape raises
+    :class:`ConfigError` naming it."""
 
     t: np.ndarray
     eta: np.ndarray
@@ -53,6 +59,9 @@ class Result:
     eta_d: np.ndarray
     tau: np.ndarray
     metadata: dict = dataclasses.field(default_factory=dict)
+    thrust: np.ndarray | None = None
+    thrust_command: np.ndarray | None = None
+    unmet: np.ndarray | None = None
 
     def __post_init__(self):
         _check_shapes(self)
@@ -135,13 +144,29 @@ class Result:
         out["wall_s"] = float(self.metadata.get("wall_s", float("nan")))
         return out
 
+    @property
+    def thruster_names(self) -> tuple[str, ...]:
+        """The thrusters' names, in the order of ``thrust``'s columns (() without)."""
+        if self.thrust is None:
+            return ()
+        layout = self.metadata.get("actuators", {}).get("layout", {})
+        names = tuple(t.get("name") for t in layout.get("thrusters", ()))
+        k = int(np.shape(self.thrust)[1])
+        return names if len(names) == k else tuple(f"t{j}" for j in range(k))
+
     def columns(self) -> tuple[str, ...]:
-        """The names of :meth:`table`'s columns (:data:`COLUMNS` of this dof)."""
-        return COLUMNS[self.dof]
+        """The names of :meth:`table`'s columns (:data:`COLUMNS` of this dof; with
+        thrusters, then ``thrust_<name>``, ``thrust_command_<name>`` and ``unmet_<tau>``
+        columns: :func:`~auv_mujoco.result_files.thruster_columns`)."""
+        return COLUMNS[self.dof] + result_files.thruster_columns(self)
 
     def table(self) -> np.ndarray:
-        """Every column, in :meth:`columns` order: shape (N, 4 + 3 dof)."""
-        return np.column_stack([self.t, self.eta, self.nu, self.eta_d, self.tau])
+        """Every column, in :meth:`columns` order: shape (N, 4 + 3 dof) (with
+        thrusters: 2 k + dof more)."""
+        parts = [self.t, self.eta, self.nu, self.eta_d, self.tau]
+        if self.thrust is not None:
+            parts += [self.thrust, self.thrust_command, self.unmet]
+        return np.column_stack(parts)
 
     def save(self, directory, *, t_from: float = 0.0, format: str = "parquet",
              extra: Mapping[str, object] | None = None) -> Path:
@@ -179,6 +204,21 @@ def _check_shapes(r: Result) -> None:
             why = f", as eta (dof {dof})" if name != "eta_d" else " (x_d, y_d, psi_d)"
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width}){why}")
+    records = (r.thrust, r.thrust_command, r.unmet)
+    if all(a is None for a in records):
+        return
+    if any(a is None for a in records):
+        raise ConfigError("Result.thrust", "thrust, thrust_command and unmet in part",
+                          "all three (a run with thrusters) or none")
+    k_shape = np.shape(r.thrust)
+    if len(k_shape) != 2 or k_shape[0] != n or k_shape[1] < 1:
+        raise ConfigError("Result.thrust", f"array of shape {k_shape}",
+                          f"shape ({n}, k): one row per sample, a column per thruster")
+    for name, width in (("thrust_command", k_shape[1]), ("unmet", dof)):
+        shape = np.shape(getattr(r, name))
+        if shape != (n, width):
+            raise ConfigError(f"Result.{name}", f"array of shape {shape}",
+                              f"shape ({n}, {width})")
 
 
 def _length(metres: float) -> str:

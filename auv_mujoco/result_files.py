@@ -97,7 +97,7 @@ from auv_mujoco.jsonvalues import check_json, finite_float, refuse_constant
 from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle
 
 __all__ = ["BY_WIDTH", "COLUMNS", "CSV_COLUMNS", "DOFS", "ETA_D_NAMES", "FORMATS", "RECORD_KEY",
-           "TRAJECTORY_FILES", "VERSION", "columns_of", "load", "save"]
+           "TRAJECTORY_FILES", "VERSION", "columns_of", "load", "save", "thruster_columns"]
 
 ETA_D_NAMES = ("x_d", "y_d", "psi_d")
 
@@ -107,6 +107,28 @@ def columns_of(vehicle: Vehicle) -> tuple[str, ...]:
     ``x_d y_d psi_d``, then ``tau_`` and each of its ``tau`` names."""
     return ("t", *vehicle.eta_names, *vehicle.nu_names, *ETA_D_NAMES,
             *(f"tau_{n}" for n in vehicle.tau_names))
+
+
+def _thruster_columns(names, dof: int) -> tuple[str, ...]:
+    return (*(f"thrust_{n}" for n in names), *(f"thrust_command_{n}" for n in names),
+            *(f"unmet_{n}" for n in TAU_NAMES[dof]))
+
+
+def thruster_columns(result) -> tuple[str, ...]:
+    """The columns a run with thrusters adds after :data:`COLUMNS` (none without):
+    ``thrust_<name>`` and ``thrust_command_<name>`` per thruster, ``unmet_<tau name>``
+    per degree of freedom; its trajectory record lists the thrusters' names
+    (``thrusters``)."""
+    if result.thrust is None:
+        return ()
+    return _thruster_columns(result.thruster_names, result.dof)
+
+
+def _columns(trajectory: dict) -> tuple[str, ...]:
+    """Every column of a recorded trajectory (with its thrusters' columns, if any)."""
+    names = trajectory.get("thrusters")
+    extra = () if names is None else _thruster_columns(names, trajectory["dof"])
+    return COLUMNS[trajectory["dof"]] + extra
 
 
 # A run's width (its vehicle's dof, the ``dof`` a saved trajectory records) -> its vehicle.
@@ -167,6 +189,8 @@ def save(result, directory, *, t_from: float = 0.0, format: str = "parquet",
             name = TRAJECTORY_FILES[format]
             trajectory = {"file": name, "dof": result.dof, "rows": int(np.shape(result.t)[0]),
                           "sha256": _column_digests(result.table(), result.columns())}
+            if result.thrust is not None:
+                trajectory["thrusters"] = list(result.thruster_names)
             with naming(d / name, tmp / name):  # a writer's error names the run's file
                 if format == "parquet":
                     _write_parquet(tmp / name, result, trajectory["sha256"], config_hash)
@@ -271,10 +295,17 @@ def _check_run_key(meta: dict, where: str) -> None:
     ConfigError naming ``where`` (the field, or the file read)."""
     if "run" not in meta or "config_hash" not in meta:
         return
+    from auv_mujoco.actuation.dynamics import actuated_key
     from auv_mujoco.runconfig import RunConfig
 
+    run = meta["run"]
+    actuation = run.get("actuation") if isinstance(run, dict) else None
+    if actuation is not None:
+        run = {k: v for k, v in run.items() if k != "actuation"}
     try:
-        key = RunConfig.from_dict(meta["run"]).run_key()
+        key = RunConfig.from_dict(run).run_key()
+        if actuation is not None:
+            key = actuated_key(key, actuation)
     except ConfigError as exc:
         raise ConfigError(f"{where}['run']", meta["run"], "a run RunConfig.from_dict "
                           f"reads ({exc})") from None
@@ -311,7 +342,11 @@ def _check_finite(result) -> None:
     vehicle = result.vehicle
     names = dict(zip(FIELDS[1:], (vehicle.eta_names, vehicle.nu_names, ETA_D_NAMES,
                                   vehicle.tau_names), strict=True))
-    for field in FIELDS:
+    if result.thrust is not None:
+        k = result.thruster_names
+        names.update(thrust=k, thrust_command=k, unmet=vehicle.tau_names)
+    for field in FIELDS + (("thrust", "thrust_command", "unmet")
+                           if result.thrust is not None else ()):
         a = np.asarray(getattr(result, field))
         if a.dtype.kind not in "fiub":
             raise ConfigError(f"Result.{field}", f"array of dtype {a.dtype}", "real numbers")
@@ -324,7 +359,8 @@ def _check_finite(result) -> None:
                 where, value = "", float(a[row])
             else:
                 col = int(np.flatnonzero(~np.isfinite(a[row]))[0])
-                column = names[field][col] if field != "tau" else f"tau_{names[field][col]}"
+                column = (names[field][col] if field in ("eta", "nu", "eta_d")
+                          else f"{field}_{names[field][col]}")
                 where, value = f" ({column})", float(a[row, col])
             raise ConfigError(f"Result.{field}", f"{value!r} at row {row}{where}",
                               "finite values (a run that diverged is not saved)")
@@ -430,16 +466,23 @@ def load(directory, result_class):
     if record["format"] == "parquet":
         columns = _read_parquet(path, contents[trajectory["file"]], record)
     else:
-        columns = _read_csv(path, contents[trajectory["file"]])
+        columns = _read_csv(path, contents[trajectory["file"]], _columns(trajectory))
     _check_columns(path, columns, trajectory)
     vehicle = BY_WIDTH[trajectory["dof"]]
 
     def stack(names):
         return np.column_stack([columns[n] for n in names])
 
+    records = {}
+    if trajectory.get("thrusters") is not None:
+        k = trajectory["thrusters"]
+        records = dict(thrust=stack([f"thrust_{n}" for n in k]),
+                       thrust_command=stack([f"thrust_command_{n}" for n in k]),
+                       unmet=stack([f"unmet_{n}" for n in vehicle.tau_names]))
     return result_class(t=columns["t"], eta=stack(vehicle.eta_names),
                         nu=stack(vehicle.nu_names), eta_d=stack(ETA_D_NAMES),
-                        tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta)
+                        tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta,
+                        **records)
 
 
 def _check(path: Path, ok: bool, what: str, expected: str) -> None:
@@ -521,11 +564,18 @@ def _record(path: Path, record) -> dict:
                           " or ".join(map(str, DOFS)))
     if field(trajectory, "rows", int, where) < 0:
         raise ConfigError(f"{path}: {where}rows", trajectory["rows"], "a count (>= 0)")
+    thrusters = trajectory.get("thrusters")
+    if thrusters is not None and (
+            not isinstance(thrusters, list) or not thrusters
+            or not all(isinstance(n, str) and n.isidentifier() for n in thrusters)
+            or len(set(thrusters)) != len(thrusters)):
+        raise ConfigError(f"{path}: {where}thrusters", thrusters,
+                          "a list of distinct thruster names, or absent")
     digests = field(trajectory, "sha256", dict, where)
-    if set(digests) != set(COLUMNS[trajectory["dof"]]) or not all(
+    if set(digests) != set(_columns(trajectory)) or not all(
             isinstance(v, str) for v in digests.values()):
         raise ConfigError(f"{path}: {where}sha256", list(digests),
-                          "a digest of every column: " + ",".join(COLUMNS[trajectory["dof"]]))
+                          "a digest of every column: " + ",".join(_columns(trajectory)))
     return record
 
 
@@ -553,12 +603,14 @@ def _read_checked(path: Path, expected: dict) -> bytes:
     return data
 
 
-def _read_csv(path: Path, data: bytes) -> dict[str, np.ndarray]:
+def _read_csv(path: Path, data: bytes, recorded=None) -> dict[str, np.ndarray]:
     first = data[:data.find(b"\n")].decode("ascii", "replace").strip()
     header = tuple(first.split(","))
-    if header not in COLUMNS.values():
+    allowed = [recorded] if recorded is not None and recorded not in COLUMNS.values() \
+        else list(COLUMNS.values())
+    if header not in allowed:
         raise ConfigError(str(path), ",".join(header), "header " + " or ".join(
-            ",".join(COLUMNS[dof]) for dof in DOFS))
+            ",".join(c) for c in allowed))
     try:
         a = np.loadtxt(_bytes_io.BytesIO(data), delimiter=",", skiprows=1, ndmin=2)
     except ValueError as exc:
@@ -593,9 +645,12 @@ def _read_parquet(path: Path, data: bytes, record: dict) -> dict[str, np.ndarray
                           "config_hash as its metadata.json records")
     stored = tuple(table.column_names)
     expected = {dof: tuple(c for c in COLUMNS[dof] if c not in derived) for dof in DOFS}
+    if trajectory.get("thrusters") is not None:
+        expected = {trajectory["dof"]: tuple(c for c in _columns(trajectory)
+                                             if c not in derived)}
     if stored not in expected.values():
         raise ConfigError(str(path), ",".join(stored), "columns " + " or ".join(
-            ",".join(expected[dof]) for dof in DOFS))
+            ",".join(cols) for cols in expected.values()))
     columns = {name: table.column(name).to_numpy() for name in stored}
     if derived:
         if derived != ETA_D_NAMES or not isinstance(info.get("eta_d"), dict):
@@ -622,7 +677,7 @@ def _rebuild_eta_d(path: Path, t: np.ndarray, spec: dict) -> dict[str, np.ndarra
 
 def _check_columns(path: Path, columns: dict, trajectory: dict) -> None:
     """The columns read are the ones saved: their names, count of rows and digests."""
-    names = COLUMNS[trajectory["dof"]]
+    names = _columns(trajectory)
     if set(columns) != set(names):
         raise ConfigError(str(path), ",".join(columns), "columns " + ",".join(names))
     rows = {int(np.shape(c)[0]) for c in columns.values()}

@@ -8,6 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from auv_mujoco.actuation.dynamics import Actuation, actuated_key, check_actuators, check_faults
 from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
@@ -34,7 +35,7 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
              duration: float = 100.0, dt: float = 1e-3, seed: int = 0,
              noise_std: float = 0.1, params: AUVParams | None = None,
              gains: ControllerGains | None = None, compiled: bool | None = None,
-             **options) -> Result:
+             actuators: str = "ideal", thruster_faults=None, **options) -> Result:
     """Run one closed loop and return its :class:`Result`.
 
     ``controller`` is a registered name (``"fsmc"``, ``"hybrid"``, ``"pd"``), any
@@ -49,11 +50,21 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     ``current``...) and engine options
     (``hydrodynamics="fluid"``...). ``compiled``: None (auto: the numba loop of
     :mod:`auv_mujoco.compiled` when it supports the case), True (required) or False
-    (the pure-numpy reference loop).
+    (the pure-numpy reference loop). ``actuators``: ``"ideal"`` (the controller's
+    body-frame forces act as they are) or ``"thrusters"`` (they are allocated to the
+    vehicle's thrusters, ``Vehicle.thrusters``, with their limits, dead band and lag;
+    the pure-numpy loop; docs/thrusters.md); ``thruster_faults``: with thrusters, a list
+    of ``{"thruster": index or name, "at": t [s], "efficiency": e in [0, 1]}``.
     """
     if isinstance(controller, RunConfig):
+        if actuators != "ideal" or thruster_faults is not None:
+            options = {**options, "actuators": actuators, "thruster_faults": thruster_faults}
         return _simulate_config(controller, engine, compiled, duration, dt, seed, noise_std,
                                 params, gains, options)
+    actuators = check_actuators(actuators)
+    if actuators == "ideal" and thruster_faults is not None:
+        raise ConfigError("thruster_faults", thruster_faults,
+                          'None unless actuators="thrusters" (ideal forces have no thrusters)')
     scenario, params, gains, e_opts = resolve(engine, duration=duration, dt=dt, seed=seed,
                                               noise_std=noise_std, params=params, gains=gains,
                                               **options)
@@ -75,6 +86,12 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     # The run's canonical description, checked before anything is built: names, types
     # and the option table (an option without effect on this run is refused).
     run = RunConfig.of(run_name, engine, scenario, params, gains, e_opts)
+    layout = vehicle_of(scenario).thrusters if actuators == "thrusters" else None
+    if actuators == "thrusters" and layout is None:
+        raise ConfigError("actuators", actuators,
+                          f"'ideal' for vehicle {vehicle_of(scenario).name!r} (it has no "
+                          "thruster layout)")
+    faults = check_faults(thruster_faults, layout) if layout is not None else ()
     check_run_memory(scenario)
     plant = params.perturbed(dict(scenario.plant_perturbation))
     reference = make_reference(scenario.reference)
@@ -86,7 +103,10 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         ctrl = controller
     plant_engine = make_engine(engine, plant, scenario.dt, vehicle=vehicle_of(scenario),
                                thrust_offset=scenario.thrust_offset,
-                               current=scenario.current is not None, **e_opts)
+                               current=scenario.current is not None, thrusters=layout,
+                               **e_opts)
+    actuation = None if layout is None else Actuation(
+        layout, vehicle_of(scenario).slots, scenario.dt, n_steps + 1, faults)
     E = disturbance_sequence(n_steps, scenario.noise_std, scenario.seed)
     C = current_sequence(scenario.current, n_steps, scenario.dt, scenario.seed)
 
@@ -94,7 +114,12 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
                         C)
     clock = _Clock()
     with plant_engine.session():
-        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start, current=C)
+        if actuation is None:
+            t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start,
+                                   current=C)
+        else:
+            t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start,
+                                   current=C, actuation=actuation)
     clock.stop()
 
     metadata = {
@@ -105,9 +130,17 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     }
     metadata["run"] = _json_run(run)
     metadata["config_hash"] = run.run_key()
+    records = {}
+    if actuation is not None:
+        metadata["actuators"] = actuation.metadata()
+        metadata["run"]["actuation"] = actuation.metadata()
+        metadata["config_hash"] = actuated_key(run.run_key(), actuation.metadata())
+        records = dict(thrust=actuation.thrust, thrust_command=actuation.commanded,
+                       unmet=actuation.unmet)
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
                     compile_s=clock.warm_up_s, n_steps=n_steps, compiled=loop is run_compiled)
-    return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata)
+    return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata,
+                  **records)
 
 
 def _simulate_config(config: RunConfig, engine, compiled, *given) -> Result:
@@ -163,9 +196,11 @@ def _choose_loop(compiled, ctrl, plant_engine, current=None):
 
 
 def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
-              current=None):
+              current=None, actuation=None):
     """The loop proper: measure, control, record, step (zero-order hold of tau, E and
-    the ``current`` (n_steps, 2) or None); ``ready()`` before the first step."""
+    the ``current`` (n_steps, 2) or None); ``ready()`` before the first step. With
+    ``actuation`` (an :class:`~auv_mujoco.actuation.dynamics.Actuation`) the controller's
+    tau is the wrench its thrusters are asked for, and their forces drive the plant."""
     n_steps, dt, dof = scenario.n_steps, scenario.dt, scenario.dof
     t = np.arange(n_steps + 1) * dt
     eta = np.empty((n_steps + 1, dof))
@@ -195,6 +230,12 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
                               "unchanged (they are read-only copies of the recorded "
                               "state; copy them to change them)") from None
         tau[n] = check_tau(n, t[n], out, plant_engine.vehicle)
+        if actuation is not None:
+            forces = actuation.step(n, t[n], tau[n])
+            if n < n_steps:
+                plant_engine.step_thrust(forces, E[n], None if current is None else
+                                         current[n])
+            continue
         if n < n_steps:
             if current is None:
                 plant_engine.step(tau[n], E[n])

@@ -48,6 +48,8 @@ def available() -> bool:
 def unsupported_reason(ctrl, plant_engine, current=None) -> str | None:
     """None if the compiled loop can run ``ctrl`` on ``plant_engine`` (with the
     ``current`` sequence or None: every engine of ours takes one), else why not."""
+    if getattr(plant_engine, "thrusters", None) is not None:
+        return "thrusters are not compiled yet"
     if not available():
         return "numba is not installed"
     if isinstance(ctrl, SixDof):

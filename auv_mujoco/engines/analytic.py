@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.engines.base import Engine, register_engine, thrust_line
+from auv_mujoco.engines.base import Engine, check_thrusters, register_engine, thrust_line
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws import free as free_law
 from auv_mujoco.laws import planar as planar_law
@@ -101,11 +101,14 @@ class AnalyticEngine(Engine):
     ``plant``: the :class:`PlanarPlant` or :class:`FreePlant` that carries it."""
 
     def __init__(self, params, dt, *, vehicle=PLANAR, thrust_offset=(0.0, 0.0, 0.0),
-                 current: bool = False, **options):
+                 current: bool = False, thrusters=None, **options):
         super().__init__(params, dt, vehicle=vehicle, **options)
         self.thrust_offset = thrust_line(self.vehicle, thrust_offset)
         law = "free" if current else self.vehicle.family  # still water: its own law
         self.plant = PLANTS[law](params, self.vehicle, self.thrust_offset)
+        self.thrusters = check_thrusters(self.vehicle, thrusters, self.thrust_offset)
+        # the configuration matrix: the body wrench of the thrusters' forces
+        self._b = None if thrusters is None else thrusters.matrix(self.vehicle.slots)
 
     def reset(self, eta0, nu0):
         self.plant.reset(eta0, nu0)
@@ -115,6 +118,14 @@ class AnalyticEngine(Engine):
 
     def step(self, tau, disturbance, current=None):
         self.plant.step(tau, disturbance, current, self.dt)
+
+    def step_thrust(self, forces, disturbance, current=None):
+        """The thrusters' wrench ``B forces`` held over the step (the engine's
+        ``thrusters``)."""
+        if self._b is None:
+            super().step_thrust(forces, disturbance, current)
+        self.plant.step(self._b @ np.asarray(forces, dtype=float), disturbance, current,
+                        self.dt)
 
     def metadata(self) -> dict:
         info = {"engine": self.name}

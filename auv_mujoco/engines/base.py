@@ -16,8 +16,8 @@ from auv_mujoco.params import AUVParams
 from auv_mujoco.registry import Registry
 from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle, vehicle_named
 
-__all__ = ["ENGINES", "FAMILIES", "Engine", "as_vehicle", "make_engine", "register_engine",
-           "thrust_line"]
+__all__ = ["ENGINES", "FAMILIES", "Engine", "as_vehicle", "check_thrusters", "make_engine",
+           "register_engine", "thrust_line"]
 
 FAMILIES = ("planar", "free")  # the dynamics families every engine steps
 
@@ -78,8 +78,32 @@ class Engine:
         """Advance one step of ``dt`` with body-frame ``tau``, ``E`` and the current held."""
         raise NotImplementedError
 
+    def step_thrust(self, forces: np.ndarray, disturbance: np.ndarray, current=None) -> None:
+        """Advance one step with the thrusters' ``forces`` (k,) [N] held, each along its
+        direction at its position (an engine built with ``thrusters=``), ``E`` and the
+        current as in :meth:`step`."""
+        raise ConfigError("actuators", "thrusters",
+                          f"an engine that drives thrusters (engine {self.name!r} does not)")
+
     def metadata(self) -> dict:
         return {"engine": self.name}
+
+
+def check_thrusters(vehicle: Vehicle, thrusters, thrust_offset) -> object:
+    """``thrusters`` (None, or the vehicle's layout) for an engine of ``vehicle``; a
+    thrust line off the centre of gravity is refused beside them (each thruster has its
+    own position)."""
+    if thrusters is None:
+        return None
+    from auv_mujoco.actuation import ThrusterLayout
+
+    if not isinstance(thrusters, ThrusterLayout):
+        raise ConfigError("thrusters", thrusters, "None or a ThrusterLayout")
+    thrusters.check_axes(vehicle.slots, f"vehicle {vehicle.name!r}")
+    if any(float(r) != 0.0 for r in thrust_offset):
+        raise ConfigError("thrust_offset", tuple(thrust_offset),
+                          "(0, 0, 0) with thrusters (each thruster has its own position)")
+    return thrusters
 
 
 def thrust_line(vehicle: Vehicle, thrust_offset) -> tuple[float, float, float]:
@@ -98,15 +122,19 @@ register_engine = ENGINES.register  # class decorator: @register_engine("name")
 
 
 def make_engine(name: str, params: AUVParams, dt: float, *, vehicle=PLANAR,
-                thrust_offset=(0.0, 0.0, 0.0), current: bool = False,
+                thrust_offset=(0.0, 0.0, 0.0), current: bool = False, thrusters=None,
                 **options) -> Engine:
     """Build the registered engine ``name`` for the plant ``params`` and step ``dt``:
     ``vehicle`` (a :class:`~auv_mujoco.vehicles.Vehicle` or a registered vehicle's
     name) with its thrust line through ``thrust_offset`` [m] (a vehicle that models
-    one); ``current``: whether the run has an ocean current."""
+    one); ``current``: whether the run has an ocean current; ``thrusters``: a
+    :class:`~auv_mujoco.actuation.ThrusterLayout` the engine drives through
+    :meth:`Engine.step_thrust` (None: body-frame forces only)."""
     if "dof" in options:
         raise ConfigError("dof", options["dof"],
                           "vehicle= instead (a Vehicle or one of "
                           + ", ".join(map(repr, VEHICLES)) + "); make_engine takes no dof")
+    if thrusters is not None:
+        options["thrusters"] = thrusters  # only engines that drive thrusters take it
     return ENGINES.lookup(name)(params, dt, vehicle=vehicle, thrust_offset=thrust_offset,
                                 current=current, **options)

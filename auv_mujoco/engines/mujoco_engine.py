@@ -29,7 +29,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from auv_mujoco.engines.base import Engine, register_engine, thrust_line
+from auv_mujoco.actuation import mjcf
+from auv_mujoco.engines.base import Engine, check_thrusters, register_engine, thrust_line
 from auv_mujoco.errors import ConfigError, DivergenceError
 from auv_mujoco.mujoco import capi
 from auv_mujoco.mujoco.families import FAMILIES
@@ -103,10 +104,11 @@ class MujocoEngine(Engine):
             raise ConfigError("model_path", path, "None or the path of an MJCF file")
 
     def __init__(self, params, dt, *, vehicle=PLANAR, thrust_offset=(0.0, 0.0, 0.0),
-                 current: bool = False, **options):
+                 current: bool = False, thrusters=None, **options):
         super().__init__(params, dt, vehicle=vehicle, **options)
         self.family = family = FAMILIES[self.vehicle.family]
         self.thrust_offset = thrust_line(self.vehicle, thrust_offset)
+        self.thrusters = check_thrusters(self.vehicle, thrusters, self.thrust_offset)
         self.with_current = bool(current)
         opts = {**_DEFAULTS, **options}
         self.hydrodynamics = check_choice("hydrodynamics", opts["hydrodynamics"],
@@ -121,10 +123,16 @@ class MujocoEngine(Engine):
         self.hull = hull
         self.model = load_model(self.model_path,
                                 hull_size=None if hull is None else hull.semi_axes,
-                                hull_fluidcoef=None if hull is None else hull.fluidcoef)
+                                hull_fluidcoef=None if hull is None else hull.fluidcoef,
+                                edit=None if thrusters is None else
+                                (lambda spec: mjcf.add_thrusters(spec, thrusters)))
         self.ids = family.resolve(self.model, self.model_path)
         coefficients = family.configure(self.hydrodynamics, self.model, self.ids, params,
                                         self.thrust_offset, current=self.with_current)
+        # the thrusters' actuators, geared like the motors they stand in for
+        self.thruster_ids = None if thrusters is None else mjcf.set_thruster_gears(
+            self.model, thrusters, self.vehicle.slots, self.ids.actuators,
+            self.ids.thruster)
         terms = family.terms(self.hydrodynamics, self.with_current)
         self.model.opt.timestep = dt
         self.model.opt.integrator = INTEGRATORS[self.integrator]
@@ -163,6 +171,8 @@ class MujocoEngine(Engine):
         else:
             mujoco.mj_resetData(self.model, self.data)
         self.family.write_state(self.data, self.ids, eta0, nu0, self._scratch)
+        if self.thruster_ids is not None:
+            self.data.ctrl[self.thruster_ids] = 0.0
         self.apply(np.zeros(len(self.ids.actuators)), (0.0, 0.0, 0.0),
                    None if self._current is None else (0.0, 0.0))
         self.forward()
@@ -208,6 +218,14 @@ class MujocoEngine(Engine):
             with self.session():
                 self.forces.step(self.model)
         self.check_step(self._t_prev)
+
+    def step_thrust(self, forces, disturbance, current=None) -> None:
+        """One ``mj_step`` with the thrusters' ``forces`` [N] on their site actuators
+        (the motors at 0), ``E`` and the current held."""
+        if self.thruster_ids is None:
+            super().step_thrust(forces, disturbance, current)
+        self.data.ctrl[self.thruster_ids] = forces
+        self.step(np.zeros(len(self.ids.actuators)), disturbance, current)
 
     def check_step(self, t_prev: float) -> None:
         """After an ``mj_step`` from time ``t_prev`` [s]: a :class:`DivergenceError` if

@@ -79,12 +79,13 @@ class VehicleIds:
 
 
 def load_model(path: str | Path | None = None, *, hull_size=None,
-               hull_fluidcoef=None) -> mujoco.MjModel:
+               hull_fluidcoef=None, edit=None) -> mujoco.MjModel:
     """Compile the MJCF file at ``path`` (default ``models/scene.xml``).
 
     ``hull_size`` (semi-axes [m]) and ``hull_fluidcoef`` (the five ``fluidcoef``
     values) replace those of geom ``hull`` before compiling, so that the compiler
-    recomputes the fluid model's virtual mass and inertia from the new shape.
+    recomputes the fluid model's virtual mass and inertia from the new shape;
+    ``edit(spec)`` (if given) changes the ``MjSpec`` before compiling (the thrusters).
     Raises :class:`ConfigError` naming the path if it is missing, not a file, or
     does not compile (MuJoCo's message is included).
     """
@@ -98,17 +99,21 @@ def load_model(path: str | Path | None = None, *, hull_size=None,
         raise ConfigError("model_path", str(path),
                           f"an existing MJCF file (the path is {what})")
     try:
-        if hull_size is None and hull_fluidcoef is None:
+        if hull_size is None and hull_fluidcoef is None and edit is None:
             return mujoco.MjModel.from_xml_path(str(path))
-        return _compile_with_hull(path, hull_size, hull_fluidcoef)
+        return _compile_with_hull(path, hull_size, hull_fluidcoef, edit)
     except ValueError as exc:
         message = " ".join(str(exc).split())
         raise ConfigError("model_path", str(path),
                           f"a valid MJCF file (MuJoCo: {message})") from None
 
 
-def _compile_with_hull(path: Path, size, fluidcoef) -> mujoco.MjModel:
+def _compile_with_hull(path: Path, size, fluidcoef, edit=None) -> mujoco.MjModel:
     spec = mujoco.MjSpec.from_file(str(path))
+    if edit is not None:
+        edit(spec)
+    if size is None and fluidcoef is None:
+        return spec.compile()
     geom = spec.geom(HULL_NAME)
     if geom is None:
         raise ConfigError("model_path", str(path), f"a model with a geom named {HULL_NAME!r}")
