@@ -91,7 +91,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         raise ConfigError("actuators", actuators,
                           f"'ideal' for vehicle {vehicle_of(scenario).name!r} (it has no "
                           "thruster layout)")
-    faults = check_faults(thruster_faults, layout) if layout is not None else ()
+    faults = (check_faults(thruster_faults, layout, scenario.duration)
+              if layout is not None else ())
     check_run_memory(scenario)
     plant = params.perturbed(dict(scenario.plant_perturbation))
     reference = make_reference(scenario.reference)

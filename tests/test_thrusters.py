@@ -165,6 +165,10 @@ def test_the_paper_s_hybrid_law_through_thrusters_on_both_engines(tmp_path):
                                                    "efficiency": 0.5, "x": 1}]),
      "thruster_faults[0]={'at': 0.0, 'efficiency': 0.5, 'thruster': 4, 'x': 1} is invalid: "
      'expected a dict with exactly the keys "thruster", "at" and "efficiency"'),
+    (dict(actuators="thrusters", thruster_faults=[{"thruster": 1, "at": 0.06,
+                                                   "efficiency": 0.5}]),
+     "thruster_faults[0].at=0.06 is invalid: expected a time within the run, 0..0.05 s (a "
+     "later fault has no effect)"),
     (dict(actuators="thrusters", compiled=True),
      "compiled=True is invalid: expected a supported case: thrusters are not compiled yet"),
     (dict(actuators="thrusters", vehicle="free", thrust_offset=(0.0, 0.0, 0.1)),

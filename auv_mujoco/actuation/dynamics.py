@@ -52,9 +52,11 @@ def check_actuators(value) -> str:
     return value
 
 
-def check_faults(faults, layout: ThrusterLayout) -> tuple[Fault, ...]:
-    """``thruster_faults``: a list of ``{"thruster": index or name, "at": t >= 0 [s],
-    "efficiency": e in [0, 1]}``, as ``(index, at, e)`` sorted by time; one ConfigError
+def check_faults(faults, layout: ThrusterLayout,
+                 duration: float = math.inf) -> tuple[Fault, ...]:
+    """``thruster_faults``: a list of ``{"thruster": index or name, "at": t in [0,
+    duration] [s], "efficiency": e in [0, 1]}``, as ``(index, at, e)`` sorted by time
+    (a fault after the run's end would have no effect: refused); one ConfigError
     naming the entry and field otherwise."""
     if faults is None:
         return ()
@@ -72,6 +74,9 @@ def check_faults(faults, layout: ThrusterLayout) -> tuple[Fault, ...]:
         if (isinstance(at, bool) or not isinstance(at, numbers.Real)
                 or not math.isfinite(at) or at < 0):
             raise ConfigError(f"{where}.at", at, "a finite time >= 0 [s]")
+        if at > duration:
+            raise ConfigError(f"{where}.at", at, f"a time within the run, 0..{duration:g} s "
+                              "(a later fault has no effect)")
         if (isinstance(eff, bool) or not isinstance(eff, numbers.Real)
                 or not 0.0 <= eff <= 1.0):
             raise ConfigError(f"{where}.efficiency", eff,
