@@ -136,11 +136,15 @@ class Result:
         """:func:`~auv_mujoco.metrics.compute_metrics` on the planar columns, plus the
         largest excursion of each out-of-plane coordinate the vehicle moves over the
         same window (the free vehicle: ``max_abs_z`` [m], ``max_abs_phi``,
-        ``max_abs_theta`` [rad]; none for the planar one), and ``wall_s``."""
+        ``max_abs_theta`` [rad]; none for the planar one), with thrusters
+        (:func:`_thrust_metrics`) ``unmet_share``, ``rms_unmet_<tau name>`` and
+        ``max_abs_thrust``, and ``wall_s``."""
         out = compute_metrics(self.t, self.planar_eta(), self.eta_d, self.planar_tau(),
                               t_from=t_from)
         out.update(out_of_plane_excursions(self.t, self.eta, vehicle=self.vehicle,
                                            t_from=t_from))
+        if self.thrust is not None:
+            out.update(_thrust_metrics(self, t_from))
         out["wall_s"] = float(self.metadata.get("wall_s", float("nan")))
         return out
 
@@ -219,6 +223,20 @@ def _check_shapes(r: Result) -> None:
         if shape != (n, width):
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width})")
+
+
+def _thrust_metrics(r: Result, t_from: float) -> dict[str, float]:
+    """Over ``t >= t_from``: ``unmet_share``, the share of samples whose wrench the
+    thrusters could not deliver (an unmet component above 1e-9 of the wrench asked, or
+    1e-9 N); ``rms_unmet_<tau name>`` [N or N m]; ``max_abs_thrust`` [N]."""
+    i0 = int(np.searchsorted(r.t, t_from, side="left"))
+    tau, unmet = np.asarray(r.tau)[i0:], np.asarray(r.unmet)[i0:]
+    scale = 1e-9 * np.maximum(1.0, np.abs(tau).max(axis=1))
+    out = {"unmet_share": float(np.mean(np.abs(unmet).max(axis=1) > scale))}
+    for j, name in enumerate(r.vehicle.tau_names):
+        out[f"rms_unmet_{name}"] = float(np.sqrt(np.mean(unmet[:, j] ** 2)))
+    out["max_abs_thrust"] = float(np.abs(np.asarray(r.thrust)[i0:]).max())
+    return out
 
 
 def _length(metres: float) -> str:

@@ -44,6 +44,10 @@ def test_the_lag_step_response_is_one_minus_exp_at_the_sample_times():
     np.testing.assert_allclose(r.thrust, expected, rtol=0, atol=1e-12)
     np.testing.assert_allclose(r.unmet, 0.0, atol=1e-12)
     assert r.metadata["compiled"] is False
+    m = r.metrics()
+    assert m["unmet_share"] == 0.0 and m["rms_unmet_X"] < 1e-12
+    assert m["max_abs_thrust"] == pytest.approx(np.abs(u).max() * (1 - math.exp(-0.201 / tau)),
+                                                rel=1e-12)
     assert r.metadata["actuators"]["layout"]["thrusters"][0]["forward"] == 200.0
 
 
@@ -132,6 +136,12 @@ def test_the_paper_s_hybrid_law_through_thrusters_on_both_engines(tmp_path):
     lower, upper = PLANAR_LAYOUT.bounds()
     assert np.all(a.thrust_command >= lower) and np.all(a.thrust_command <= upper)
     assert np.abs(a.unmet).max() > 100.0  # the switching term saturates the thrusters
+    m = a.metrics(t_from=0.1)
+    window = a.t >= 0.1
+    saturated = np.abs(a.unmet[window]).max(axis=1) > 1e-9 * np.maximum(
+        1.0, np.abs(a.tau[window]).max(axis=1))
+    assert m["unmet_share"] == saturated.mean() > 0.5
+    assert m["rms_unmet_X"] == pytest.approx(np.sqrt(np.mean(a.unmet[window, 0] ** 2)))
     ideal = simulate("hybrid", duration=0.3)
     assert ideal.metadata["config_hash"] != a.metadata["config_hash"]
     assert ideal.thrust is None and "actuators" not in ideal.metadata
@@ -179,3 +189,24 @@ def test_bad_actuation_input_is_one_line_before_the_run(kwargs, message):
     with pytest.raises(ConfigError) as err:
         simulate("pd", duration=0.05, **kwargs)
     assert str(err.value) == message
+
+
+@pytest.mark.parametrize("vehicle, name", [(PLANAR, "auv_thrusters.xml"),
+                                           (FREE, "auv6_thrusters.xml")],
+                         ids=["planar", "free"])
+def test_the_generated_thruster_models_are_the_engine_s(vehicle, name):
+    import mujoco
+
+    from auv_mujoco.mujoco.model import MODELS_DIR
+
+    saved = mujoco.MjModel.from_xml_path(str(MODELS_DIR / name))
+    built = make_engine("mujoco", vehicle.defaults, DT, vehicle=vehicle,
+                        thrusters=vehicle.thrusters).model
+    for th in vehicle.thrusters.thrusters:
+        key = f"thruster_{th.name}"
+        np.testing.assert_array_equal(saved.site(key).pos, th.position)
+        np.testing.assert_array_equal(saved.actuator(key).forcerange, [-th.reverse, th.forward])
+        # MuJoCo writes 6 significant digits
+        np.testing.assert_allclose(saved.actuator(key).gear, built.actuator(key).gear,
+                                   rtol=1e-5, atol=1e-6)
+    assert saved.nu == built.nu == len(vehicle.actuators) + len(vehicle.thrusters)

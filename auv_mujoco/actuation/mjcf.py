@@ -64,3 +64,26 @@ def set_thruster_gears(model, layout, slots, motors, motor_site: int) -> list[in
         model.actuator_gear[a_id] = np.concatenate([force, moment - np.cross(r, force)])
         ids.append(a_id)
     return ids
+
+
+def thruster_scene_xml(scene_file, layout, slots, motor_names, motor_site="thruster") -> str:
+    """The MJCF of ``scene_file`` with ``layout``'s thrusters, their gears computed from
+    the file's own motors (its default parameters), as one self-contained file: the
+    form of ``models/auv_thrusters.xml`` and ``models/auv6_thrusters.xml``, to view or
+    load in MuJoCo alone (the engine builds the same elements from the vehicle's layout
+    and its parameters)."""
+    spec = mujoco.MjSpec.from_file(str(scene_file))
+    add_thrusters(spec, layout)
+    model = spec.compile()
+    motors = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in motor_names]
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, motor_site)
+    ids = set_thruster_gears(model, layout, slots, motors, site)
+    for th, a in zip(layout.thrusters, ids, strict=True):
+        spec.actuator(site_name(th)).gear = [float(g) for g in model.actuator_gear[a]]
+    header = (f"<!--\n  Generated from {scene_file.name} and the {layout.name!r} thruster "
+              "layout by\n  auv_mujoco.actuation.mjcf.thruster_scene_xml (docs/thrusters.md); "
+              "edit the layout,\n  not this file (MuJoCo writes 6 significant digits; the "
+              "engine computes\n  the gears at full precision). Each thruster: a site and a site "
+              "actuator whose control is\n  its force [N]; the engine writes the same "
+              "elements from the vehicle's layout.\n-->\n")
+    return header + spec.to_xml()
