@@ -45,7 +45,13 @@ class Result:
     """A closed-loop run: ``t (N,)`` [s]; ``eta`` earth frame and ``nu``, ``tau`` body
     frame, each ``(N, dof)`` with dof 3 or 6; ``eta_d (N, 3)`` earth frame (x_d, y_d,
     psi_d); ``metadata`` (controller, engine, scenario, parameters, versions,
-    ``wall_s``...). A field of another shape raises :class:`ConfigError` naming it."""
+    ``wall_s``...). A run with thrusters (``simulate(..., actuators="thrusters")``) also
+    has ``thrust`` (N, k) [N], the force each thruster gave over the step from each
+    sample, ``thrust_command`` (N, k) [N], what allocation asked of it, and ``unmet``
+    (N, dof), the wrench allocation could not deliver (``tau`` is then the wrench the
+    controller asked for); ``metadata["actuators"]`` the layout, its limits and the
+    faults. None for a run on ideal forces. A field of another shape raises
+    :class:`ConfigError` naming it."""
 
     t: np.ndarray
     eta: np.ndarray
@@ -53,6 +59,9 @@ class Result:
     eta_d: np.ndarray
     tau: np.ndarray
     metadata: dict = dataclasses.field(default_factory=dict)
+    thrust: np.ndarray | None = None
+    thrust_command: np.ndarray | None = None
+    unmet: np.ndarray | None = None
 
     def __post_init__(self):
         _check_shapes(self)
@@ -127,21 +136,41 @@ class Result:
         """:func:`~auv_mujoco.metrics.compute_metrics` on the planar columns, plus the
         largest excursion of each out-of-plane coordinate the vehicle moves over the
         same window (the free vehicle: ``max_abs_z`` [m], ``max_abs_phi``,
-        ``max_abs_theta`` [rad]; none for the planar one), and ``wall_s``."""
+        ``max_abs_theta`` [rad]; none for the planar one), with thrusters
+        (:func:`_thrust_metrics`) ``unmet_share``, ``rms_unmet_<tau name>`` and
+        ``max_abs_thrust``, and ``wall_s``."""
         out = compute_metrics(self.t, self.planar_eta(), self.eta_d, self.planar_tau(),
                               t_from=t_from)
         out.update(out_of_plane_excursions(self.t, self.eta, vehicle=self.vehicle,
                                            t_from=t_from))
+        if self.thrust is not None:
+            out.update(_thrust_metrics(self, t_from))
         out["wall_s"] = float(self.metadata.get("wall_s", float("nan")))
         return out
 
+    @property
+    def thruster_names(self) -> tuple[str, ...]:
+        """The thrusters' names, in the order of ``thrust``'s columns (() without)."""
+        if self.thrust is None:
+            return ()
+        layout = self.metadata.get("actuators", {}).get("layout", {})
+        names = tuple(t.get("name") for t in layout.get("thrusters", ()))
+        k = int(np.shape(self.thrust)[1])
+        return names if len(names) == k else tuple(f"t{j}" for j in range(k))
+
     def columns(self) -> tuple[str, ...]:
-        """The names of :meth:`table`'s columns (:data:`COLUMNS` of this dof)."""
-        return COLUMNS[self.dof]
+        """The names of :meth:`table`'s columns (:data:`COLUMNS` of this dof; with
+        thrusters, then ``thrust_<name>``, ``thrust_command_<name>`` and ``unmet_<tau>``
+        columns: :func:`~auv_mujoco.result_files.thruster_columns`)."""
+        return COLUMNS[self.dof] + result_files.thruster_columns(self)
 
     def table(self) -> np.ndarray:
-        """Every column, in :meth:`columns` order: shape (N, 4 + 3 dof)."""
-        return np.column_stack([self.t, self.eta, self.nu, self.eta_d, self.tau])
+        """Every column, in :meth:`columns` order: shape (N, 4 + 3 dof) (with
+        thrusters: 2 k + dof more)."""
+        parts = [self.t, self.eta, self.nu, self.eta_d, self.tau]
+        if self.thrust is not None:
+            parts += [self.thrust, self.thrust_command, self.unmet]
+        return np.column_stack(parts)
 
     def save(self, directory, *, t_from: float = 0.0, format: str = "parquet",
              extra: Mapping[str, object] | None = None) -> Path:
@@ -179,6 +208,35 @@ def _check_shapes(r: Result) -> None:
             why = f", as eta (dof {dof})" if name != "eta_d" else " (x_d, y_d, psi_d)"
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width}){why}")
+    records = (r.thrust, r.thrust_command, r.unmet)
+    if all(a is None for a in records):
+        return
+    if any(a is None for a in records):
+        raise ConfigError("Result.thrust", "thrust, thrust_command and unmet in part",
+                          "all three (a run with thrusters) or none")
+    k_shape = np.shape(r.thrust)
+    if len(k_shape) != 2 or k_shape[0] != n or k_shape[1] < 1:
+        raise ConfigError("Result.thrust", f"array of shape {k_shape}",
+                          f"shape ({n}, k): one row per sample, a column per thruster")
+    for name, width in (("thrust_command", k_shape[1]), ("unmet", dof)):
+        shape = np.shape(getattr(r, name))
+        if shape != (n, width):
+            raise ConfigError(f"Result.{name}", f"array of shape {shape}",
+                              f"shape ({n}, {width})")
+
+
+def _thrust_metrics(r: Result, t_from: float) -> dict[str, float]:
+    """Over ``t >= t_from``: ``unmet_share``, the share of samples whose wrench the
+    thrusters could not deliver (an unmet component above 1e-9 of the wrench asked, or
+    1e-9 N); ``rms_unmet_<tau name>`` [N or N m]; ``max_abs_thrust`` [N]."""
+    i0 = int(np.searchsorted(r.t, t_from, side="left"))
+    tau, unmet = np.asarray(r.tau)[i0:], np.asarray(r.unmet)[i0:]
+    scale = 1e-9 * np.maximum(1.0, np.abs(tau).max(axis=1))
+    out = {"unmet_share": float(np.mean(np.abs(unmet).max(axis=1) > scale))}
+    for j, name in enumerate(r.vehicle.tau_names):
+        out[f"rms_unmet_{name}"] = float(np.sqrt(np.mean(unmet[:, j] ** 2)))
+    out["max_abs_thrust"] = float(np.abs(np.asarray(r.thrust)[i0:]).max())
+    return out
 
 
 def _length(metres: float) -> str:
