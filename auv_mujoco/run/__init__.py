@@ -15,12 +15,21 @@ import sys
 
 from auv_mujoco.errors import AUVError, ConfigError
 from auv_mujoco.processes import InterruptWatch
-from auv_mujoco.run.cli import build_parser
 from auv_mujoco.run.execute import RunsFailed
-from auv_mujoco.run.job import config_error_line, prepare, run_job
 from auv_mujoco.streams import guarded_command
 
 __all__ = ["build_parser", "main"]
+
+
+def __getattr__(name: str):
+    """``build_parser``, imported when asked for: a simulation worker imports this
+    package for :mod:`.execute` only, and the command line's modules would bring in
+    matplotlib and the renderer (about a CPU-second in each worker)."""
+    if name == "build_parser":
+        from auv_mujoco.run.cli import build_parser
+
+        return build_parser
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @guarded_command
@@ -43,6 +52,8 @@ def _failed(exc: BaseException, watch: InterruptWatch) -> int:
         return _interrupted(watch)
     first = exc.first if isinstance(exc, RunsFailed) else exc
     if isinstance(first, ConfigError):
+        from auv_mujoco.run.job import config_error_line
+
         line = config_error_line(first)
         if isinstance(exc, RunsFailed):
             line = f"error: {exc}"
@@ -53,6 +64,9 @@ def _failed(exc: BaseException, watch: InterruptWatch) -> int:
 
 
 def _main(argv, watch: InterruptWatch) -> int:
+    from auv_mujoco.run.cli import build_parser
+    from auv_mujoco.run.job import prepare, run_job
+
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # --help (0) or a bad option (2, one line already printed)
@@ -60,6 +74,8 @@ def _main(argv, watch: InterruptWatch) -> int:
     try:
         job = prepare(args)
     except ConfigError as exc:
+        from auv_mujoco.run.job import config_error_line
+
         print(config_error_line(exc), file=sys.stderr)
         return 2
     except AUVError as exc:
