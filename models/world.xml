@@ -1,7 +1,9 @@
 <!--
   The water both scenes share (scene.xml, scene6.xml): a seabed, one light, cameras,
   the paper's reference path and a mocap target marker. Lean for fast software
-  rendering: one light, no shadows, no meshes, small textures.
+  rendering: one light, no shadows, no meshes, small textures. The look is underwater:
+  a water-coloured background (the skybox) that the fog fades the seabed into, and a
+  seabed of 1 m squares fixed to the earth, which stream past a tracking camera.
 -->
 <mujoco>
   <statistic center="0 0 -1" extent="14"/>
@@ -11,16 +13,24 @@
     <global offwidth="1280" offheight="720" azimuth="-120" elevation="-30"/>
     <quality shadowsize="0"/>
     <headlight ambient="0.35 0.4 0.45" diffuse="0.4 0.4 0.4" specular="0.1 0.1 0.1"/>
-    <map znear="0.05" zfar="200" fogstart="2" fogend="8"/>
-    <rgba haze="0.05 0.25 0.35 1" fog="0.05 0.25 0.35 1"/>
+    <!-- Fog from 21 m to 70 m (fogstart, fogend are in units of the extent, 14 m): the
+         far seabed fades into the water; the overview camera, 30 m up, still sees the
+         vehicle. The renderer turns fog on (a scene flag, off in MuJoCo by default). -->
+    <map znear="0.05" zfar="200" fogstart="1.5" fogend="5"/>
+    <rgba haze="0.06 0.28 0.38 1" fog="0.06 0.28 0.38 1"/>
   </visual>
 
   <asset>
-    <texture name="water" type="skybox" builtin="gradient" rgb1="0.1 0.45 0.6"
-             rgb2="0.01 0.08 0.15" width="64" height="64"/>
-    <texture name="sand" type="2d" builtin="checker" rgb1="0.55 0.5 0.38"
-             rgb2="0.5 0.45 0.34" width="128" height="128"/>
-    <material name="seabed" texture="sand" texrepeat="30 30" reflectance="0"/>
+    <!-- The water: lighter towards the surface, the fog's colour at the horizon. -->
+    <texture name="water" type="skybox" builtin="gradient" rgb1="0.16 0.5 0.62"
+             rgb2="0.06 0.28 0.38" width="32" height="32"/>
+    <!-- Sand in 1 m squares (a checker texture is 2 x 2 squares; texuniform repeats
+         it every 2 m of the plane), their edges marked. -->
+    <texture name="sand" type="2d" builtin="checker" rgb1="0.56 0.51 0.39"
+             rgb2="0.47 0.43 0.33" mark="edge" markrgb="0.66 0.62 0.5" width="64"
+             height="64"/>
+    <material name="seabed" texture="sand" texuniform="true" texrepeat="0.5 0.5"
+              reflectance="0"/>
     <material name="path" rgba="0.1 0.9 0.4 0.8"/>
     <material name="target" rgba="1 0.2 0.2 0.7"/>
   </asset>

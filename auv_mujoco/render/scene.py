@@ -2,8 +2,10 @@
 
 One :class:`FrameRenderer` holds one OpenGL context sized for ``n_panes`` side-by-side
 viewports; every pane is drawn into its own viewport of the same framebuffer and the
-whole frame is read back once. The scene is lean for software rasterisers (Mesa
-llvmpipe): no multisampling, shadows, reflections or skybox. The travelled path and
+whole frame is read back once. The look is the scene's own (``models/world.xml``: a
+seabed of squares fixed to the earth, so that motion shows under a tracking camera, a
+water-coloured skybox and fog); lean for software rasterisers (Mesa llvmpipe): no
+multisampling, shadows or reflections. The travelled path and
 the reference are appended as line geoms after ``mjv_updateScene``; the scene's own
 fixed markers (site group 2) are hidden so that any reference is drawn correctly.
 
@@ -42,12 +44,10 @@ REFERENCE_RGBA = np.array([0.2, 1.0, 0.5, 1.0], np.float32)
 TARGET_RGBA = np.array([1.0, 0.2, 0.2, 0.8], np.float32)
 TARGET_RADIUS = 0.12  # [m]
 LINE_WIDTH_PX = 3.0
-SEABED_GEOM = "seabed"
-SEABED_RGBA = np.array([0.45, 0.42, 0.33, 1.0], np.float32)
-GRID_SPACING_M = 4.0
-GRID_HALF_EXTENT_M = 24.0
-GRID_RGBA = np.array([0.58, 0.54, 0.43, 1.0], np.float32)
-GRID_WIDTH_PX = 2.0
+# The scene's own look (models/world.xml: textured seabed, water skybox, fog), less
+# what costs most on a software rasteriser and shows little under water.
+_FLAGS_ON = (mujoco.mjtRndFlag.mjRND_FOG, mujoco.mjtRndFlag.mjRND_SKYBOX)
+_FLAGS_OFF = (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION)
 _MARKER_GROUP = 2  # site group of scene.xml's fixed reference markers
 _EYE = np.eye(3).ravel()
 
@@ -115,35 +115,6 @@ def _add_line(scene: mujoco.MjvScene, a, b, rgba, width: float = LINE_WIDTH_PX) 
     scene.ngeom += 1
 
 
-def _plain_seabed(model: mujoco.MjModel) -> float | None:
-    """Replace the seabed's texture by a flat colour and return the seabed's height [m]
-    (None without a seabed). Software texture filtering of a floor that fills the view
-    is ~40 % of a 640x480 frame on llvmpipe; a grid of lines (:func:`_add_grid`) gives
-    the same sense of motion for ~0.4 ms."""
-    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, SEABED_GEOM)
-    if gid < 0:
-        return None
-    mid = model.geom_matid[gid]
-    if mid >= 0:
-        model.mat_texid[mid] = -1
-        model.mat_rgba[mid] = SEABED_RGBA
-    else:
-        model.geom_rgba[gid] = SEABED_RGBA
-    return float(model.geom_pos[gid][2])
-
-
-def _add_grid(scene, centre_xy, z: float) -> None:
-    """Grid lines every GRID_SPACING_M on the seabed around ``centre_xy``, fixed to the
-    earth frame (so they stream past a tracking camera)."""
-    c = np.round(np.asarray(centre_xy) / GRID_SPACING_M) * GRID_SPACING_M
-    h = GRID_HALF_EXTENT_M
-    for o in np.arange(-h, h + GRID_SPACING_M / 2, GRID_SPACING_M):
-        _add_line(scene, np.array([c[0] + o, c[1] - h, z]), np.array([c[0] + o, c[1] + h, z]),
-                  GRID_RGBA, GRID_WIDTH_PX)
-        _add_line(scene, np.array([c[0] - h, c[1] + o, z]), np.array([c[0] + h, c[1] + o, z]),
-                  GRID_RGBA, GRID_WIDTH_PX)
-
-
 def _add_polyline(scene, xy: np.ndarray, rgba, depth: float) -> None:
     pts = np.column_stack([xy[:, 0], xy[:, 1], np.full(xy.shape[0], depth)])
     for a, b in zip(pts[:-1], pts[1:], strict=True):
@@ -176,7 +147,6 @@ class FrameRenderer:
         self.ids = family.resolve(self.model, model_path)
         self._qpos = family.qpos_addresses(self.ids)
         self.camera = self._camera(model_path)
-        self.seabed_z = _plain_seabed(self.model)
         vis = self.model.vis
         vis.global_.offwidth, vis.global_.offheight = w * n_panes, h
         vis.quality.offsamples = 0
@@ -187,9 +157,8 @@ class FrameRenderer:
                 else mujoco.mjtFontScale.mjFONTSCALE_100)
         self.context = mujoco.MjrContext(self.model, font)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.context)
-        n_grid = 4 * int(GRID_HALF_EXTENT_M / GRID_SPACING_M + 1)
         self.scene = mujoco.MjvScene(self.model, self.model.ngeom + 2 * settings.path_segments
-                                     + n_grid + 16)
+                                     + 16)
         self.option = mujoco.MjvOption()
         self.option.sitegroup[_MARKER_GROUP] = 0
         self.viewports = [mujoco.MjrRect(i * w, 0, w, h) for i in range(n_panes)]
@@ -229,11 +198,10 @@ class FrameRenderer:
         mujoco.mjv_updateScene(self.model, self.data, self.option, None, self.camera,
                                mujoco.mjtCatBit.mjCAT_ALL, self.scene)
         flags = self.scene.flags
-        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
-                     mujoco.mjtRndFlag.mjRND_SKYBOX):
+        for flag in _FLAGS_ON:
+            flags[flag] = 1
+        for flag in _FLAGS_OFF:
             flags[flag] = 0
-        if self.seabed_z is not None:
-            _add_grid(self.scene, track.eta[k, :2], self.seabed_z + 0.01)
         _add_polyline(self.scene, track.reference, REFERENCE_RGBA, REFERENCE_DEPTH)
         done = track.vertices[: np.searchsorted(track.vertices, k)]
         _add_polyline(self.scene, np.vstack([track.eta[done, :2], track.eta[k, :2]]),
