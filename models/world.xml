@@ -38,7 +38,10 @@
   <worldbody>
     <light name="sun" directional="true" castshadow="false" pos="0 0 30" dir="0 0 -1"
            diffuse="0.6 0.65 0.7" specular="0.1 0.1 0.1"/>
-    <geom name="seabed" type="plane" size="40 40 0.1" pos="0 0 -4" material="seabed"
+    <!-- The seabed, its top face at z = -4 m: a thin box rather than a plane, which
+         MuJoCo draws as a fine grid of quads (ten times the draw cost on a software
+         rasteriser, for the same picture under one directional light). -->
+    <geom name="seabed" type="box" size="40 40 0.05" pos="0 0 -4.05" material="seabed"
           contype="0" conaffinity="0"/>
     <!-- The paper's path x_d = 8 sin(0.01 t), y_d = 10 sin(0.01 t): a segment. -->
     <site name="reference_path" type="capsule" fromto="-8 -10 -0.3 8 10 -0.3" size="0.03"

@@ -29,6 +29,9 @@ __all__ = ["CODEC", "VideoRenderer", "make_tracks", "render_video"]
 
 CODEC = "libx264"
 _FFMPEG_ARGS = ("-f", "mp4", "-movflags", "+faststart")  # -f: the temporary name ends .tmp
+# x264 options beyond a preset: veryfast with superfast's subpixel refinement encodes the
+# seabed's moving squares ~30 % faster for ~4 % larger files (same crf, still yuv420p).
+_X264_EXTRA = {"veryfast": ("-x264-params", "subme=1")}
 
 
 def make_tracks(results: Sequence, settings: RenderSettings,
@@ -110,7 +113,9 @@ class VideoRenderer:
                 with mediapy.VideoWriter(tmp, shape=job.shape, fps=settings.fps,
                                          codec=CODEC, crf=settings.crf,
                                          ffmpeg_args=[*_FFMPEG_ARGS, "-preset",
-                                                      settings.preset]) as writer:
+                                                      settings.preset,
+                                                      *_X264_EXTRA.get(settings.preset,
+                                                                       ())]) as writer:
                     self._encode(job, writer, progress)
             except RuntimeError as exc:
                 raise RenderError(f"encoding {path} failed: {exc}") from exc
