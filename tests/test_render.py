@@ -23,7 +23,6 @@ from auv_mujoco.render import (
 from auv_mujoco.render import backend as backend_module
 from auv_mujoco.render.backend import backend_environment
 from auv_mujoco.render.polyline import simplify
-from auv_mujoco.render.scene import GRID_RGBA, SEABED_RGBA
 from auv_mujoco.render.worker import RenderJob, ping, render_chunk
 
 TINY = RenderSettings(width=64, height=64, fps=10, speed=1.0, workers=1, chunk=3)
@@ -165,6 +164,16 @@ def hull_rgb() -> np.ndarray:
     return np.array((model.mat_rgba[mid] if mid >= 0 else model.geom_rgba[gid])[:3], float)
 
 
+def seabed_colours() -> np.ndarray:
+    """The distinct colours (0..1) of the seabed's texture in the MJCF scene."""
+    model = load_model()
+    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "seabed")
+    tex = model.mat_texid[model.geom_matid[gid]][mujoco.mjtTextureRole.mjTEXROLE_RGB]
+    adr, n = model.tex_adr[tex], model.tex_width[tex] * model.tex_height[tex]
+    texels = model.tex_data[adr: adr + 3 * n].reshape(-1, 3)
+    return np.unique(texels, axis=0) / 255.0
+
+
 def hull_pixels(frame: np.ndarray, rgb: np.ndarray) -> int:
     """Pixels of ``frame`` (uint8) with the hull's hue: chromaticity within
     HULL_CHROMA_TOL of ``rgb``'s and at least 30 % of its brightness (shading varies)."""
@@ -197,7 +206,7 @@ def test_hull_colour_is_told_from_the_seabed():
     rgb = hull_rgb()
     hull = np.full((4, 4, 3), np.round(255 * rgb * 0.8), np.uint8)  # a shaded hull
     assert hull_pixels(hull, rgb) == 16
-    for floor in (SEABED_RGBA, GRID_RGBA):  # the seabed and its grid: as given, lit brighter
+    for floor in seabed_colours():  # the seabed's squares and edges: as given, lit brighter
         assert hull_pixels(np.full((4, 4, 3), np.round(255 * floor[:3]), np.uint8), rgb) == 0
         assert hull_pixels(np.full((4, 4, 3), np.round(200 * floor[:3] / floor[:3].max()),
                                    np.uint8), rgb) == 0

@@ -39,7 +39,7 @@ of freedom with the plane released, with the thrust line 0.1 m below the centre 
 gravity and in a current, each against its planar run. Writes trajectories, metrics,
 figures and a report (HTML + Markdown, with a claims audit and a verdict on the planar
 model) under the output directory, a side-by-side FSMC | hybrid video and a video of a
-6-DOF run seen from astern.
+6-DOF run, each seen from the camera --camera names.
 
 With no arguments this is the main job (about 100 simulated seconds per run)."""
 
@@ -170,7 +170,8 @@ def _video_options(p: argparse.ArgumentParser) -> None:
                         f"{d.speed:g}: a time-lapse; the reference's period is 628 s); a "
                         f"video has at most {MAX_FRAMES} frames (duration / speed x fps)")
     g.add_argument("--camera", choices=CAMERAS, default=d.camera,
-                   help=f"tracking camera or a camera of models/scene.xml (default {d.camera})")
+                   help=f"tracking camera or a camera of the scene, for every video, the 6-DOF one "
+                        f"included (default {d.camera})")
     g.add_argument("--render-workers", type=_number("int", 1, False, MAX_RENDER_WORKERS),
                    default=None, metavar="N",
                    help=f"render processes, 1 to {MAX_RENDER_WORKERS} (default: one per core)")

@@ -196,10 +196,8 @@ def _figures(job: Job, study: Study) -> dict[str, list[Path]]:
     return figures
 
 
-# The 6-DOF video: this case, seen from this camera of models/auv6.xml (roll and pitch
-# show from astern).
+# The 6-DOF video: this case, seen from the job's camera (--camera), as the planar ones.
 SIX_DOF_VIDEO_ROLE = "6dof-offset"
-SIX_DOF_VIDEO_CAMERA = "astern"
 
 
 def _video_plan(job: Job, study: Study) -> list[tuple[list, list[str], Path, str, object]]:
@@ -213,8 +211,7 @@ def _video_plan(job: Job, study: Study) -> list[tuple[list, list[str], Path, str
         spec, r = six
         case = case_of_role(spec.role)
         plan.append(([r], [f"{spec.controller} | 6-DOF"], job.videos / f"{stem}_{spec.label}.mp4",
-                     f"{spec.label}: {case.description}, seen from astern",
-                     job.render.replace(camera=SIX_DOF_VIDEO_CAMERA)))
+                     f"{spec.label}: {case.description}, {job.render.camera} camera", None))
     return plan
 
 
