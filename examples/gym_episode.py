@@ -17,6 +17,7 @@ from pathlib import Path
 import gymnasium
 import mediapy
 import numpy as np
+from tqdm import tqdm
 
 import auv_mujoco.gym as auv_gym
 from auv_mujoco.controllers import CONTROLLERS
@@ -28,10 +29,12 @@ __all__ = ["main", "run_episode"]
 TASKS = {auv_gym.env_id(t).split("/")[1].removesuffix("-v0"): t for t in auv_gym.ENV_IDS}
 
 
-def run_episode(env, policy, *, seed: int, seconds: float, frames: int = 0) -> dict:
+def run_episode(env, policy, *, seed: int, seconds: float, frames: int = 0,
+                progress=None) -> dict:
     """One episode (``seconds`` long) of ``policy(obs) -> action`` from
     ``env.reset(seed=seed)``: its return, step count, final distance to the reference [m]
-    and ``frames`` evenly spaced frames (``env.render()``)."""
+    and ``frames`` evenly spaced frames (``env.render()``); ``progress()`` is called
+    after each step."""
     obs, info = env.reset(seed=seed)
     base = env.unwrapped
     total, steps, images = 0.0, 0, []
@@ -41,6 +44,8 @@ def run_episode(env, policy, *, seed: int, seconds: float, frames: int = 0) -> d
         obs, reward, terminated, truncated, info = env.step(policy(obs))
         total += reward
         steps += 1
+        if progress is not None:
+            progress()
         done = terminated or truncated
         if frames and (steps % every == 0 or done) and len(images) < frames:
             images.append(env.render())
@@ -68,6 +73,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="PNG strip of the controller's episode (default: %(default)s)")
     p.add_argument("--frames", type=int, default=5, help="frames in the strip")
     p.add_argument("--no-render", action="store_true", help="render and write nothing")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
     return p
 
 
@@ -82,9 +88,13 @@ def main(argv=None) -> int:
         env.action_space.seed(args.seed)
         policies = {"random": lambda obs: env.action_space.sample(),
                     args.controller: auv_gym.GymControllerPolicy(env, args.controller)}
+        steps = round(args.seconds / env.unwrapped.dm_env.control_timestep())
         for label, policy in policies.items():
-            stats = run_episode(env, policy, seed=args.seed, seconds=args.seconds,
-                                frames=frames if label == args.controller else 0)
+            with tqdm(total=steps, desc=f"{args.task} / {label}", unit="step",
+                      disable=args.quiet) as bar:
+                stats = run_episode(env, policy, seed=args.seed, seconds=args.seconds,
+                                    frames=frames if label == args.controller else 0,
+                                    progress=bar.update)
             print(f"{name} / {label}: {stats['steps']} steps, return {stats['return']:.2f}, "
                   f"final distance {stats['distance']:.3g} m")
         env.close()

@@ -18,6 +18,7 @@ from pathlib import Path
 import imageio_ffmpeg
 import mediapy
 import numpy as np
+from tqdm import tqdm
 
 from auv_mujoco import suite
 from auv_mujoco.controllers import CONTROLLERS
@@ -33,9 +34,10 @@ def _random_policy(env, seed):
     return lambda time_step: rng.uniform(-1.0, 1.0, env.action_spec().shape)
 
 
-def render_episode(env, policy, *, fps: float, height: int, width: int, camera: str):
+def render_episode(env, policy, *, fps: float, height: int, width: int, camera: str,
+                   progress=None):
     """Frames (time-major, ``(F, height, width, 3)`` uint8) every ``1 / fps`` s of the
-    episode, and the rewards of every step."""
+    episode, and the rewards of every step; ``progress()`` is called after each step."""
     stride = max(1, round(1.0 / (fps * env.control_timestep())))
     time_step = env.reset()
     frames = [env.physics.render(height, width, camera_id=camera)]
@@ -43,6 +45,8 @@ def render_episode(env, policy, *, fps: float, height: int, width: int, camera: 
     while not time_step.last():
         time_step = env.step(policy(time_step))
         rewards.append(time_step.reward)
+        if progress is not None:
+            progress()
         if len(rewards) % stride == 0:
             frames.append(env.physics.render(height, width, camera_id=camera))
     return np.array(frames), np.array(rewards)
@@ -71,6 +75,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--strip", type=int, default=6, help="frames in a .png strip")
     p.add_argument("--camera", default="chase", help="a camera of models/scene.xml")
     p.add_argument("--size", type=int, nargs=2, default=(240, 320), metavar=("H", "W"))
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
 
@@ -83,8 +88,12 @@ def main(argv=None) -> int:
         env = suite.load(args.task, {"random": args.seed, "time_limit": args.seconds})
         policy = (_random_policy(env, args.seed) if args.controller == "random"
                   else ControllerPolicy(env, args.controller))
-        frames, rewards = render_episode(env, policy, fps=args.fps, height=args.size[0],
-                                         width=args.size[1], camera=args.camera)
+        steps = round(args.seconds / env.control_timestep())
+        with tqdm(total=steps, desc=f"{args.task} / {args.controller}", unit="step",
+                  disable=args.quiet) as bar:
+            frames, rewards = render_episode(env, policy, fps=args.fps, height=args.size[0],
+                                             width=args.size[1], camera=args.camera,
+                                             progress=bar.update)
         _write(args.out, frames, args.fps, args.strip)
     except (AUVError, ValueError, RuntimeError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -109,3 +109,24 @@ def test_suite_example_writes_under_runs():
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
     assert example._parser().parse_args([]).out.parts[0] == "runs"
+
+
+def _example(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_examples_show_progress_per_step_unless_quiet(capsys):
+    gym_example = _example("gym_episode")
+    assert gym_example.main(["--seconds", "0.3", "--no-render", "--task", "StationKeep"]) == 0
+    err = capsys.readouterr().err
+    for label in ("random", "hybrid"):  # one bar per policy, on stderr, counting steps
+        assert f"StationKeep / {label}: 100%" in err and "30/30" in err
+    assert gym_example.main(["--seconds", "0.3", "--no-render", "--task", "StationKeep",
+                             "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    suite_example = _example("suite_episode")
+    args = suite_example._parser().parse_args(["--quiet"])
+    assert args.quiet and not suite_example._parser().parse_args([]).quiet
