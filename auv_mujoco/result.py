@@ -50,8 +50,12 @@ class Result:
     sample, ``thrust_command`` (N, k) [N], what allocation asked of it, and ``unmet``
     (N, dof), the wrench allocation could not deliver (``tau`` is then the wrench the
     controller asked for); ``metadata["actuators"]`` the layout, its limits and the
-    faults. None for a run on ideal forces. A field of another shape raises
-    :class:`ConfigError` naming it."""
+    faults. None for a run on ideal forces. A run with sensors
+    (``simulate(..., sensors=...)``) has ``measured`` (N, k): what the controller saw of
+    each measured component (:attr:`measured_names`, e.g. ``x``, ``y``), beside the
+    true ``eta`` and ``nu``; ``metadata["sensors"]`` the sensors' settings. None for a
+    run on the exact state. A field of another shape raises :class:`ConfigError`
+    naming it."""
 
     t: np.ndarray
     eta: np.ndarray
@@ -62,6 +66,7 @@ class Result:
     thrust: np.ndarray | None = None
     thrust_command: np.ndarray | None = None
     unmet: np.ndarray | None = None
+    measured: np.ndarray | None = None
 
     def __post_init__(self):
         _check_shapes(self)
@@ -158,11 +163,21 @@ class Result:
         k = int(np.shape(self.thrust)[1])
         return names if len(names) == k else tuple(f"t{j}" for j in range(k))
 
+    @property
+    def measured_names(self) -> tuple[str, ...]:
+        """The state names of ``measured``'s columns (() without sensors)."""
+        if self.measured is None:
+            return ()
+        names = tuple(self.metadata.get("sensors", {}).get("columns", ()))
+        k = int(np.shape(self.measured)[1])
+        return names if len(names) == k else tuple(f"m{j}" for j in range(k))
+
     def columns(self) -> tuple[str, ...]:
         """The names of :meth:`table`'s columns (:data:`COLUMNS` of this dof; with
         thrusters, then ``thrust_<name>``, ``thrust_command_<name>`` and ``unmet_<tau>``
         columns: :func:`~auv_mujoco.result_files.thruster_columns`)."""
-        return COLUMNS[self.dof] + result_files.thruster_columns(self)
+        return (COLUMNS[self.dof] + result_files.thruster_columns(self)
+                + result_files.measured_columns(self))
 
     def table(self) -> np.ndarray:
         """Every column, in :meth:`columns` order: shape (N, 4 + 3 dof) (with
@@ -170,6 +185,8 @@ class Result:
         parts = [self.t, self.eta, self.nu, self.eta_d, self.tau]
         if self.thrust is not None:
             parts += [self.thrust, self.thrust_command, self.unmet]
+        if self.measured is not None:
+            parts.append(self.measured)
         return np.column_stack(parts)
 
     def save(self, directory, *, t_from: float = 0.0, format: str = "parquet",
@@ -208,6 +225,12 @@ def _check_shapes(r: Result) -> None:
             why = f", as eta (dof {dof})" if name != "eta_d" else " (x_d, y_d, psi_d)"
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width}){why}")
+    if r.measured is not None:
+        m_shape = np.shape(r.measured)
+        if len(m_shape) != 2 or m_shape[0] != n or m_shape[1] < 1:
+            raise ConfigError("Result.measured", f"array of shape {m_shape}",
+                              f"shape ({n}, k): one row per sample, a column per measured "
+                              "component")
     records = (r.thrust, r.thrust_command, r.unmet)
     if all(a is None for a in records):
         return

@@ -97,7 +97,8 @@ from auv_mujoco.jsonvalues import check_json, finite_float, refuse_constant
 from auv_mujoco.vehicles import PLANAR, VEHICLES, Vehicle
 
 __all__ = ["BY_WIDTH", "COLUMNS", "CSV_COLUMNS", "DOFS", "ETA_D_NAMES", "FORMATS", "RECORD_KEY",
-           "TRAJECTORY_FILES", "VERSION", "columns_of", "load", "save", "thruster_columns"]
+           "TRAJECTORY_FILES", "VERSION", "columns_of", "load", "measured_columns", "save",
+           "thruster_columns"]
 
 ETA_D_NAMES = ("x_d", "y_d", "psi_d")
 
@@ -124,11 +125,20 @@ def thruster_columns(result) -> tuple[str, ...]:
     return _thruster_columns(result.thruster_names, result.dof)
 
 
+def measured_columns(result) -> tuple[str, ...]:
+    """The columns a run with sensors adds last (none without): ``measured_<name>`` per
+    measured component, what the controller saw; its trajectory record lists the
+    components (``measured``)."""
+    return tuple(f"measured_{n}" for n in result.measured_names)
+
+
 def _columns(trajectory: dict) -> tuple[str, ...]:
-    """Every column of a recorded trajectory (with its thrusters' columns, if any)."""
+    """Every column of a recorded trajectory (with its thrusters' and its measured
+    columns, if any)."""
     names = trajectory.get("thrusters")
     extra = () if names is None else _thruster_columns(names, trajectory["dof"])
-    return COLUMNS[trajectory["dof"]] + extra
+    measured = tuple(f"measured_{n}" for n in trajectory.get("measured") or ())
+    return COLUMNS[trajectory["dof"]] + extra + measured
 
 
 # A run's width (its vehicle's dof, the ``dof`` a saved trajectory records) -> its vehicle.
@@ -192,6 +202,8 @@ def save(result, directory, *, t_from: float = 0.0, format: str = "parquet",
                           "sha256": _column_digests(result.table(), result.columns())}
             if result.thrust is not None:
                 trajectory["thrusters"] = list(result.thruster_names)
+            if result.measured is not None:
+                trajectory["measured"] = list(result.measured_names)
             with naming(d / name, tmp / name):  # a writer's error names the run's file
                 if format == "parquet":
                     _write_parquet(tmp / name, result, trajectory["sha256"], config_hash)
@@ -298,15 +310,19 @@ def _check_run_key(meta: dict, where: str) -> None:
         return
     from auv_mujoco.actuation.dynamics import actuated_key
     from auv_mujoco.runconfig import RunConfig
+    from auv_mujoco.sensing import sensed_key
 
     run = meta["run"]
     actuation = run.get("actuation") if isinstance(run, dict) else None
-    if actuation is not None:
-        run = {k: v for k, v in run.items() if k != "actuation"}
+    sensing = run.get("sensing") if isinstance(run, dict) else None
+    if isinstance(run, dict):
+        run = {k: v for k, v in run.items() if k not in ("actuation", "sensing")}
     try:
         key = RunConfig.from_dict(run).run_key()
         if actuation is not None:
             key = actuated_key(key, actuation)
+        if sensing is not None:
+            key = sensed_key(key, sensing)
     except ConfigError as exc:
         raise ConfigError(f"{where}['run']", meta["run"], "a run RunConfig.from_dict "
                           f"reads ({exc})") from None
@@ -346,8 +362,11 @@ def _check_finite(result) -> None:
     if result.thrust is not None:
         k = result.thruster_names
         names.update(thrust=k, thrust_command=k, unmet=vehicle.tau_names)
+    if result.measured is not None:
+        names["measured"] = result.measured_names
     for field in FIELDS + (("thrust", "thrust_command", "unmet")
-                           if result.thrust is not None else ()):
+                           if result.thrust is not None else ()) + (
+            ("measured",) if result.measured is not None else ()):
         a = np.asarray(getattr(result, field))
         if a.dtype.kind not in "fiub":
             raise ConfigError(f"Result.{field}", f"array of dtype {a.dtype}", "real numbers")
@@ -480,6 +499,8 @@ def load(directory, result_class):
         records = dict(thrust=stack([f"thrust_{n}" for n in k]),
                        thrust_command=stack([f"thrust_command_{n}" for n in k]),
                        unmet=stack([f"unmet_{n}" for n in vehicle.tau_names]))
+    if trajectory.get("measured") is not None:
+        records["measured"] = stack([f"measured_{n}" for n in trajectory["measured"]])
     return result_class(t=columns["t"], eta=stack(vehicle.eta_names),
                         nu=stack(vehicle.nu_names), eta_d=stack(ETA_D_NAMES),
                         tau=stack([f"tau_{n}" for n in vehicle.tau_names]), metadata=meta,
@@ -572,6 +593,13 @@ def _record(path: Path, record) -> dict:
             or len(set(thrusters)) != len(thrusters)):
         raise ConfigError(f"{path}: {where}thrusters", thrusters,
                           "a list of distinct thruster names, or absent")
+    measured = trajectory.get("measured")
+    if measured is not None and (
+            not isinstance(measured, list) or not measured
+            or not all(isinstance(n, str) and n.isidentifier() for n in measured)
+            or len(set(measured)) != len(measured)):
+        raise ConfigError(f"{path}: {where}measured", measured,
+                          "a list of distinct measured state names, or absent")
     digests = field(trajectory, "sha256", dict, where)
     if set(digests) != set(_columns(trajectory)) or not all(
             isinstance(v, str) for v in digests.values()):
@@ -646,7 +674,7 @@ def _read_parquet(path: Path, data: bytes, record: dict) -> dict[str, np.ndarray
                           "config_hash as its metadata.json records")
     stored = tuple(table.column_names)
     expected = {dof: tuple(c for c in COLUMNS[dof] if c not in derived) for dof in DOFS}
-    if trajectory.get("thrusters") is not None:
+    if trajectory.get("thrusters") is not None or trajectory.get("measured") is not None:
         expected = {trajectory["dof"]: tuple(c for c in _columns(trajectory)
                                              if c not in derived)}
     if stored not in expected.values():

@@ -24,6 +24,7 @@ from auv_mujoco.reference import make_reference
 from auv_mujoco.result import Result
 from auv_mujoco.runconfig import CALLABLE_PREFIX, RunConfig
 from auv_mujoco.scenario import Scenario
+from auv_mujoco.sensing import Sensing, check_sensors, sensed_key
 from auv_mujoco.validation import closest_name
 from auv_mujoco.vehicles import vehicle_of
 from auv_mujoco.versions import versions
@@ -35,7 +36,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
              duration: float = 100.0, dt: float = 1e-3, seed: int = 0,
              noise_std: float = 0.1, params: AUVParams | None = None,
              gains: ControllerGains | None = None, compiled: bool | None = None,
-             actuators: str = "ideal", thruster_faults=None, **options) -> Result:
+             actuators: str = "ideal", thruster_faults=None, sensors=None,
+             **options) -> Result:
     """Run one closed loop and return its :class:`Result`.
 
     ``controller`` is a registered name (``"fsmc"``, ``"hybrid"``, ``"pd"``), any
@@ -55,10 +57,17 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     vehicle's thrusters, ``Vehicle.thrusters``, with their limits, dead band and lag;
     the pure-numpy loop; docs/thrusters.md); ``thruster_faults``: with thrusters, a list
     of ``{"thruster": index or name, "at": t [s], "efficiency": e in [0, 1]}``.
+    ``sensors``: None (the controller sees the exact state) or
+    ``{name: {"std": ..., "rate": [Hz], "latency": [s]}}`` for ``"position"``,
+    ``"heading"``, ``"attitude"``, ``"velocity"``, ``"angular_rate"``: the controller
+    sees those parts of the state sampled, delayed, noisy and held (the pure-numpy
+    loop; ``Result.measured``; docs/sensors.md).
     """
     if isinstance(controller, RunConfig):
         if actuators != "ideal" or thruster_faults is not None:
             options = {**options, "actuators": actuators, "thruster_faults": thruster_faults}
+        if sensors is not None:
+            options = {**options, "sensors": sensors}
         return _simulate_config(controller, engine, compiled, duration, dt, seed, noise_std,
                                 params, gains, options)
     actuators = check_actuators(actuators)
@@ -85,7 +94,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
                           + ", ".join(map(repr, sorted(CONTROLLERS))))
     # The run's canonical description, checked before anything is built: names, types
     # and the option table (an option without effect on this run is refused).
-    run = RunConfig.of(run_name, engine, scenario, params, gains, e_opts)
+    sensor_specs = check_sensors(sensors, vehicle_of(scenario), scenario.dt)
+    run = _run_config(run_name, engine, scenario, params, gains, e_opts, sensor_specs)
     layout = vehicle_of(scenario).thrusters if actuators == "thrusters" else None
     if actuators == "thrusters" and layout is None:
         raise ConfigError("actuators", actuators,
@@ -108,19 +118,20 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
                                **e_opts)
     actuation = None if layout is None else Actuation(
         layout, vehicle_of(scenario).slots, scenario.dt, n_steps + 1, faults)
+    sensing = (Sensing(sensor_specs, vehicle_of(scenario), n_steps + 1, scenario.seed)
+               if sensor_specs else None)
     E = disturbance_sequence(n_steps, scenario.noise_std, scenario.seed)
     C = current_sequence(scenario.current, n_steps, scenario.dt, scenario.seed)
 
     loop = _choose_loop(compiled, ctrl if isinstance(controller, str) else None, plant_engine,
-                        C)
+                        C, sensing)
     clock = _Clock()
+    # Only the options a run uses reach the loop (the compiled loop takes neither).
+    extras = {k: v for k, v in (("actuation", actuation), ("sensing", sensing))
+              if v is not None}
     with plant_engine.session():
-        if actuation is None:
-            t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start,
-                                   current=C)
-        else:
-            t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start,
-                                   current=C, actuation=actuation)
+        t, eta, nu, tau = loop(ctrl, plant_engine, scenario, E, ready=clock.start,
+                               current=C, **extras)
     clock.stop()
 
     metadata = {
@@ -138,10 +149,29 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         metadata["config_hash"] = actuated_key(run.run_key(), actuation.metadata())
         records = dict(thrust=actuation.thrust, thrust_command=actuation.commanded,
                        unmet=actuation.unmet)
+    if sensing is not None:
+        metadata["sensors"] = sensing.metadata()
+        metadata["run"]["sensing"] = sensing.metadata()
+        metadata["config_hash"] = sensed_key(metadata["config_hash"], sensing.metadata())
+        records["measured"] = sensing.measured
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
                     compile_s=clock.warm_up_s, n_steps=n_steps, compiled=loop is run_compiled)
     return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata,
                   **records)
+
+
+def _run_config(run_name, engine, scenario, params, gains, e_opts, sensor_specs) -> RunConfig:
+    """The run's :class:`RunConfig`, checked against the option table. The table knows
+    nothing of sensors: a seed that draws only the sensors' noise (``noise_std=0``, no
+    random current) acts all the same, so such a run is described with seed 0 and its
+    seed enters its hash with the sensors (:func:`~auv_mujoco.sensing.sensed_key`)."""
+    try:
+        return RunConfig.of(run_name, engine, scenario, params, gains, e_opts)
+    except ConfigError as exc:
+        if exc.field != "seed" or not any(spec.std > 0 for spec in sensor_specs):
+            raise
+    return RunConfig.of(run_name, engine, dataclasses.replace(scenario, seed=0), params,
+                        gains, e_opts)
 
 
 def _simulate_config(config: RunConfig, engine, compiled, *given) -> Result:
@@ -186,22 +216,25 @@ def _json_run(run: RunConfig) -> dict:
     return out
 
 
-def _choose_loop(compiled, ctrl, plant_engine, current=None):
+def _choose_loop(compiled, ctrl, plant_engine, current=None, sensing=None):
     """``run_compiled`` or ``_run_loop`` for ``compiled`` = None (auto), True or False."""
     if compiled is not None and not isinstance(compiled, bool):
         raise ConfigError("compiled", compiled, "None (auto), True or False")
-    reason = None if compiled is False else unsupported_reason(ctrl, plant_engine, current)
+    reason = None if compiled is False else unsupported_reason(ctrl, plant_engine, current,
+                                                               sensing)
     if compiled is True and reason is not None:
         raise ConfigError("compiled", compiled, f"a supported case: {reason}")
     return _run_loop if compiled is False or reason is not None else run_compiled
 
 
 def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
-              current=None, actuation=None):
+              current=None, actuation=None, sensing=None):
     """The loop proper: measure, control, record, step (zero-order hold of tau, E and
     the ``current`` (n_steps, 2) or None); ``ready()`` before the first step. With
     ``actuation`` (an :class:`~auv_mujoco.actuation.dynamics.Actuation`) the controller's
-    tau is the wrench its thrusters are asked for, and their forces drive the plant."""
+    tau is the wrench its thrusters are asked for, and their forces drive the plant.
+    With ``sensing`` (a :class:`~auv_mujoco.sensing.Sensing`) the controller sees the
+    measured state, made from the true states recorded so far."""
     n_steps, dt, dof = scenario.n_steps, scenario.dt, scenario.dof
     t = np.arange(n_steps + 1) * dt
     eta = np.empty((n_steps + 1, dof))
@@ -220,7 +253,10 @@ def _run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
         # controller read-only copies (what it does to them reaches neither the record
         # nor the plant; an edit in place is refused).
         eta[n], nu[n] = eta_n, nu_n
-        eta_view, nu_view = eta[n].copy(), nu[n].copy()
+        if sensing is None:
+            eta_view, nu_view = eta[n].copy(), nu[n].copy()
+        else:
+            eta_view, nu_view = sensing.measure(n, eta, nu)
         eta_view.flags.writeable = nu_view.flags.writeable = False
         try:
             out = ctrl(t[n], eta_view, nu_view)

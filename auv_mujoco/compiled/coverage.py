@@ -45,11 +45,14 @@ def available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def unsupported_reason(ctrl, plant_engine, current=None) -> str | None:
+def unsupported_reason(ctrl, plant_engine, current=None, sensing=None) -> str | None:
     """None if the compiled loop can run ``ctrl`` on ``plant_engine`` (with the
-    ``current`` sequence or None: every engine of ours takes one), else why not."""
+    ``current`` sequence or None: every engine of ours takes one; ``sensing``: the
+    run's sensors or None), else why not."""
     if getattr(plant_engine, "thrusters", None) is not None:
         return "thrusters are not compiled yet"
+    if sensing is not None:
+        return "sensors are not compiled yet"
     if not available():
         return "numba is not installed"
     if isinstance(ctrl, SixDof):
