@@ -81,12 +81,10 @@ def sensed_key(key: str, sensing: dict) -> str:
     return config_hash({"key": key, "sensing": sensing})
 
 
-def _steps(where: str, value: float, dt: float, what: str) -> int:
-    """``value / dt`` as a whole number of steps (to 1e-9 of a step), else a ConfigError."""
+def _steps(value: float, dt: float) -> int | None:
+    """``value / dt`` as a whole number of steps (to 1e-9 of a step), else None."""
     steps = round(value / dt)
-    if abs(value / dt - steps) > 1e-9 * max(1.0, steps):
-        raise ConfigError(where, value, f"{what} a whole number of steps of dt={dt:g} s")
-    return int(steps)
+    return int(steps) if abs(value / dt - steps) <= 1e-9 * max(1.0, steps) else None
 
 
 def _number(where: str, value) -> float:
@@ -136,11 +134,19 @@ def check_sensors(sensors, vehicle, dt: float) -> tuple[SensorSpec, ...]:
         if not 0 < rate <= (1.0 / dt) * (1 + 1e-9):
             raise ConfigError(f"{where}.rate", rate, f"a rate in (0, {1 / dt:g}] Hz (at "
                               f"most one sample per step of dt={dt:g} s)")
-        period = _steps(f"{where}.rate", 1.0 / rate, dt, "a rate whose period 1/rate is")
+        period = _steps(1.0 / rate, dt)
+        if period is None:
+            lo = max(int(1.0 / (rate * dt)), 1)
+            near = " or ".join(f"{1.0 / (k * dt):.4g}" for k in (lo, lo + 1))
+            raise ConfigError(f"{where}.rate", rate, "a rate whose period 1/rate is a whole "
+                              f"number of steps of dt={dt:g} s (the nearest: {near} Hz)")
         latency = _number(f"{where}.latency", spec.get("latency", 0.0))
         if latency < 0:
             raise ConfigError(f"{where}.latency", latency, "a delay >= 0 [s]")
-        delay = _steps(f"{where}.latency", latency, dt, "a latency of")
+        delay = _steps(latency, dt)
+        if delay is None:
+            raise ConfigError(f"{where}.latency", latency, "a latency of a whole number of "
+                              f"steps of dt={dt:g} s")
         if std == 0 and period == 1 and delay == 0:
             raise ConfigError(where, spec, "a sensor with noise, a rate below 1/dt or a "
                               "latency (this one gives the exact state: leave it out)")
