@@ -50,7 +50,10 @@ class Result:
     sample, ``thrust_command`` (N, k) [N], what allocation asked of it, and ``unmet``
     (N, dof), the wrench allocation could not deliver (``tau`` is then the wrench the
     controller asked for); ``metadata["actuators"]`` the layout, its limits and the
-    faults. None for a run on ideal forces. A field of another shape raises
+    faults. None for a run on ideal forces. A run with the free vehicle's disturbance
+    observer (``observer="disturbance"``) has ``disturbance_estimate`` (N, 3) [N], its
+    body-frame estimate of (X, Y, Z) at each sample, in memory only (:meth:`save` does
+    not write it; a loaded run has None). A field of another shape raises
     :class:`ConfigError` naming it."""
 
     t: np.ndarray
@@ -62,6 +65,7 @@ class Result:
     thrust: np.ndarray | None = None
     thrust_command: np.ndarray | None = None
     unmet: np.ndarray | None = None
+    disturbance_estimate: np.ndarray | None = None
 
     def __post_init__(self):
         _check_shapes(self)
@@ -208,6 +212,10 @@ def _check_shapes(r: Result) -> None:
             why = f", as eta (dof {dof})" if name != "eta_d" else " (x_d, y_d, psi_d)"
             raise ConfigError(f"Result.{name}", f"array of shape {shape}",
                               f"shape ({n}, {width}){why}")
+    if r.disturbance_estimate is not None and np.shape(r.disturbance_estimate) != (n, 3):
+        raise ConfigError("Result.disturbance_estimate",
+                          f"array of shape {np.shape(r.disturbance_estimate)}",
+                          f"shape ({n}, 3): the observer's (X, Y, Z) at each sample")
     records = (r.thrust, r.thrust_command, r.unmet)
     if all(a is None for a in records):
         return

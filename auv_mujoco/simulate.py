@@ -138,6 +138,10 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         metadata["config_hash"] = actuated_key(run.run_key(), actuation.metadata())
         records = dict(thrust=actuation.thrust, thrust_command=actuation.commanded,
                        unmet=actuation.unmet)
+    estimate = getattr(ctrl, "disturbance_estimate", None) if isinstance(controller, str) \
+        else None
+    if estimate is not None:  # the free vehicle's disturbance observer (in memory only)
+        records["disturbance_estimate"] = estimate
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,
                     compile_s=clock.warm_up_s, n_steps=n_steps, compiled=loop is run_compiled)
     return Result(t=t, eta=eta, nu=nu, eta_d=reference.sample(t), tau=tau, metadata=metadata,

@@ -22,7 +22,10 @@ from auv_mujoco.validation import (
     check_vector,
 )
 
-__all__ = ["ControllerGains", "EQUIVALENT_FORMS", "SURFACES", "SWITCHING", "YAW_MODES"]
+__all__ = ["ControllerGains", "EQUIVALENT_FORMS", "OBSERVERS", "SURFACES", "SWITCHING",
+           "YAW_MODES"]
+
+OBSERVERS = ("none", "disturbance")  # the free vehicle's disturbance observer
 
 
 
@@ -51,6 +54,12 @@ class ControllerGains:
     [N/m], ``depth_kd`` [N s/m], ``roll_kp``, ``pitch_kp`` [N m/rad], ``roll_kd``,
     ``pitch_kd`` [N m s/rad]; defaults near critical damping of the default vehicle)
     or "restoring" (Z = K = M = 0: buoyancy and the metacentric moment alone).
+
+    The free vehicle on a reference in depth (docs/six_dof.md): ``observer`` "none" or
+    "disturbance" (a nonlinear disturbance observer on surge, sway and heave, gains
+    ``observer_gain`` [1/s] per body axis, its estimate subtracted from the force);
+    ``pid_kp`` [N/m], ``pid_ki`` [N/(m s)], ``pid_kd`` [N s/m]: the ``"pid"``
+    controller's gains on the earth axes (x, y, z).
     """
 
     alpha: float = 10.0
@@ -76,6 +85,11 @@ class ControllerGains:
     roll_kd: float = 50.0
     pitch_kp: float = 200.0
     pitch_kd: float = 250.0
+    observer: str = "none"
+    observer_gain: tuple[float, float, float] = (5.0, 5.0, 5.0)
+    pid_kp: tuple[float, float, float] = (2580.0, 3180.0, 3180.0)
+    pid_ki: tuple[float, float, float] = (1720.0, 2120.0, 2120.0)
+    pid_kd: tuple[float, float, float] = (1290.0, 1590.0, 1590.0)
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -94,6 +108,11 @@ class ControllerGains:
         set_(self, "yaw_kp", check_positive(p + "yaw_kp", self.yaw_kp, allow_zero=True))
         set_(self, "yaw_kd", check_positive(p + "yaw_kd", self.yaw_kd, allow_zero=True))
         set_(self, "boundary_layer", check_positive(p + "boundary_layer", self.boundary_layer))
+        set_(self, "observer", check_choice(p + "observer", self.observer, OBSERVERS))
+        set_(self, "observer_gain", check_vector(p + "observer_gain", self.observer_gain, 3,
+                                                 positive=True, allow_zero=False))
+        for name in ("pid_kp", "pid_ki", "pid_kd"):
+            set_(self, name, check_vector(p + name, getattr(self, name), 3, positive=True))
         if self.saturation is not None:
             set_(self, "saturation", check_vector(p + "saturation", self.saturation, 3,
                                                   positive=True, allow_zero=False))

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from auv_mujoco.controllers.observer import DisturbanceObserver
+from auv_mujoco.controllers.pid import PIDController
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.fractional import FastGL
 from auv_mujoco.laws import control as law
@@ -62,7 +64,13 @@ class FourAxis(SixDof):
     of :mod:`auv_mujoco.laws.control`, z with sway's gains: :func:`heave_law`), the force
     :func:`~auv_mujoco.laws.control.free_sliding_force` (the nominal 6-DOF model in the
     equivalent control; the PD: ``R^T u_h``), N from the yaw mode, K and M from the
-    roll and pitch regulator; a ``saturation`` limits Z by sway's limit."""
+    roll and pitch regulator; a ``saturation`` limits Z by sway's limit.
+
+    ``planar`` a :class:`~.pid.PIDController`: the same force with ``A = a_d`` and
+    ``F = Kp e + Ki I + Kd e_dot``. With ``observer="disturbance"`` the estimate of
+    :class:`~.observer.DisturbanceObserver` is subtracted from (X, Y, Z) before the
+    limits, and the observer steps with the force given; :attr:`disturbance_estimate`
+    is its record, one row per call."""
 
     def __init__(self, planar):
         super().__init__(planar)
@@ -73,15 +81,37 @@ class FourAxis(SixDof):
             else None
         self._model = free_vehicle(planar.params)  # the thrust line is unknown to the law
         self.law_z = heave_law(self.law)
+        self._pid = isinstance(planar, PIDController)
+        self.observer = (DisturbanceObserver(self._model, g.observer_gain, planar.dt,
+                                             planar.capacity)
+                         if g.observer == "disturbance" else None)
         self.reset()
+
+    @property
+    def disturbance_estimate(self) -> np.ndarray | None:
+        """The observer's estimate (X, Y, Z) [N], body frame, at each call so far
+        (n, 3); None without an observer."""
+        return None if self.observer is None else self.observer.recorded()
 
     def reset(self) -> None:
         self.planar.reset()
         self._gl.reset()
         if self._gl_paper is not None:
             self._gl_paper.reset()
+        if self.observer is not None:
+            self.observer.reset()
         self._mem, self._mem_z = new_memory(), new_memory()
+        self._integral = np.zeros(3)
         self.last_surface = np.zeros(3)
+
+    def _pid_force(self, R, body, ref, ref_z, e, e_dot):
+        """(X, Y, Z) of the PID with feed-forward (:mod:`.pid`)."""
+        g = self.planar.gains
+        self._integral += self.planar.dt * e
+        F = np.asarray(g.pid_kp) * e + np.asarray(g.pid_ki) * self._integral \
+            + np.asarray(g.pid_kd) * e_dot
+        return law.free_sliding_force(self._model, R, *body, ref[4], ref[5], ref_z[4],
+                                      *map(float, F))
 
     def _reference(self, t):
         """The laws' reference tuples of (x, y) and of (z, 0) at ``t``."""
@@ -100,7 +130,10 @@ class FourAxis(SixDof):
         n = self._gl.n
         ex, ey, edx, edy, vx, vy, gx, gy = law.tracking(n, t, xy, rec, self._mem, ref)
         ez, _, edz, _, vz, _, gz, _ = law.tracking(n, t, xz, rz, self._mem_z, ref_z)
-        if rec.kind == PD:
+        if self._pid:
+            X, Y, Z = self._pid_force(R, body, ref, ref_z, np.array([ex, ey, ez]),
+                                      np.array([edx, edy, edz]))
+        elif rec.kind == PD:
             fx, fy = law.hybrid_force(rec, ex, ey, edx, edy)
             fz, _ = law.hybrid_force(rz, ez, 0.0, edz, 0.0)
             X, Y, Z = free_law.to_body(R, fx, fy, fz)
@@ -130,11 +163,16 @@ class FourAxis(SixDof):
                 hz, _ = law.hybrid_force(rz, ez, 0.0, edz, 0.0)
                 fx, fy, fz = fx + rec.hybrid * hx, fy + rec.hybrid * hy, fz + rec.hybrid * hz
             X, Y, Z = law.free_sliding_force(self._model, R, *body, ax, ay, az, fx, fy, fz)
+        if self.observer is not None:
+            d = self.observer.estimate(np.asarray(body[:3]))
+            X, Y, Z = X - float(d[0]), Y - float(d[1]), Z - float(d[2])
         tau = np.empty(6)
         tau[0], tau[1], tau[5] = law.yaw_and_limits(rec, float(eta[5]), body[5], X, Y)
         tau[2] = law.clip(Z, rec.sat_y) if rec.saturate != 0 else Z
         _, tau[3], tau[4] = law.attitude_tau(rec, 0.0, float(eta[3]), float(eta[4]), 0.0,
                                              body[3], body[4])
+        if self.observer is not None:
+            self.observer.update(R, body, tau[:3])
         return tau
 
 
@@ -145,6 +183,17 @@ def on_vehicle(planar, vehicle: Vehicle):
     :class:`FourAxis` there on a reference in depth, which a vehicle in the plane
     cannot follow (a ConfigError naming both)."""
     depth = getattr(planar.reference, "has_depth", False)
+    four_axis = depth and vehicle.slots == FREE.slots
+    if not four_axis and isinstance(planar, PIDController):
+        raise ConfigError("controller", "pid",
+                          "a law of the paper ('fsmc', 'hybrid', 'pd'): the pid baseline acts "
+                          "on the free vehicle (vehicle='free' or dof=6) tracking a reference "
+                          "in depth ('helix' or 'lawnmower')")
+    if not four_axis and planar.gains.observer != "none":
+        raise ConfigError("ControllerGains.observer", planar.gains.observer,
+                          "'none': the disturbance observer acts on the free vehicle "
+                          "(vehicle='free' or dof=6) tracking a reference in depth ('helix' "
+                          "or 'lawnmower')")
     if depth and 2 not in vehicle.slots:
         name = next((k for k, cls in REFERENCES.items() if type(planar.reference) is cls),
                     type(planar.reference).__name__)

@@ -41,7 +41,7 @@ class FSMCController(Controller):
 
     kind = "sliding"
     gains_used = (*Controller.gains_used, "alpha", "mu", "K_s", "surface", "equivalent",
-                  "switching", "boundary_layer", "memory_window")
+                  "switching", "boundary_layer", "memory_window", "observer", "observer_gain")
     uses_model = True  # the equivalent control (Eq. 13) holds the nominal model
     # D^mu operator: exact full memory at near-constant cost per step (the compiled loop
     # uses the same one); fractional.GLStream is the direct O(n)-per-step sum.

@@ -46,6 +46,7 @@ GAIN_MODES: dict[str, tuple[str, tuple[str, ...]]] = {
     "boundary_layer": ("switching", ("sat",)),
     "yaw_kp": ("yaw", ("hold",)),
     "yaw_kd": ("yaw", ("hold",)),
+    "observer_gain": ("observer", ("disturbance",)),
     **{f"{axis}_{k}": ("attitude", ("pd",)) for axis in ("depth", "roll", "pitch")
        for k in ("kp", "kd")},
 }
