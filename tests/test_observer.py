@@ -10,8 +10,8 @@ import pytest
 
 from auv_mujoco import AUVParams, Result, simulate
 from auv_mujoco.controllers import ControllerGains, make_controller
-from auv_mujoco.controllers.six_dof import on_vehicle
 from auv_mujoco.controllers.observer import settling_time
+from auv_mujoco.controllers.six_dof import on_vehicle
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws import free as free_law
 from auv_mujoco.laws.records import free_vehicle
@@ -102,9 +102,10 @@ def test_the_observer_where_it_acts_on_nothing_is_refused(kw):
     are the planar ones), have no observer: one error before the run."""
     with pytest.raises(ConfigError) as err:
         simulate("hybrid", duration=0.01, gains=GAINS, **kw)
-    assert str(err.value).startswith("ControllerGains.observer='disturbance' is invalid: "
-                                     "expected 'none': the disturbance observer acts on "
-                                     "the free vehicle")
+    assert str(err.value) == (
+        "observer='disturbance' is invalid: expected an option that acts on this run: "
+        "observer acts on the free vehicle tracking a reference in depth ('helix' or "
+        "'lawnmower'), so it would have no effect")
 
 
 def test_a_result_with_an_estimate_of_another_shape_is_refused(heavy):

@@ -22,7 +22,7 @@ from auv_mujoco.runconfig import RunConfig
 from auv_mujoco.study import RunSpec, check_study_options
 from auv_mujoco.sweep.grid import SweepSpec
 from auv_mujoco.vehicles import FREE, PLANAR, VEHICLES, vehicle_named, vehicle_of_dof
-from auv_mujoco.vehicles.options import GAIN_MODES, inactive_options
+from auv_mujoco.vehicles.options import FOUR_AXIS_GAINS, GAIN_MODES, inactive_options
 
 # 20 steps from a start on the path (so that the sliding surface is inside the boundary
 # layer) but turned, rolled, pitched and below it, so that every gain that acts moves
@@ -43,7 +43,8 @@ def _changed(name: str, value):
         choices = {"surface": law_options.SURFACES, "equivalent": law_options.EQUIVALENT_FORMS,
                    "hybrid_sign": law_options.HYBRID_SIGNS, "yaw": law_options.YAW_MODES,
                    "switching": law_options.SWITCHING,
-                   "attitude": law_options.ATTITUDE_MODES}[name]
+                   "attitude": law_options.ATTITUDE_MODES,
+                   "observer": ("none", "disturbance")}[name]
         # "paper" needs the second operator; "continuous" is the textbook law
         return next(c for c in choices if c != value and c != "continuous")
     if value is None:
@@ -74,7 +75,7 @@ def _verdict(vehicle, controller, gains, **given):
 
 
 @pytest.mark.parametrize("dof", [3, 6])
-@pytest.mark.parametrize("controller", sorted(CONTROLLERS))
+@pytest.mark.parametrize("controller", sorted(set(CONTROLLERS) - {"pid"}))  # pid: in depth
 def test_the_gain_table_says_exactly_which_gains_move_the_numbers(dof, controller,
                                                                    monkeypatch):
     vehicle = vehicle_of_dof(dof)
@@ -93,6 +94,13 @@ def test_the_gain_table_says_exactly_which_gains_move_the_numbers(dof, controlle
             if name in mode:
                 continue
             value = _changed(name, getattr(default, name))
+            if name in FOUR_AXIS_GAINS:  # a law in depth only: refused here, checked or not
+                assert _verdict(vehicle, controller, gains, **{name: value})
+                if name == "observer":
+                    with pytest.raises(ConfigError, match="observer"):
+                        simulate(controller, **kwargs, **{name: value})
+                checked += 1
+                continue
             ran = simulate(controller, **kwargs, **{name: value})
             said_inactive = bool(_verdict(vehicle, controller, gains, **{name: value}))
             assert said_inactive == _same(base, ran), (dof, controller, mode, name)
@@ -174,7 +182,7 @@ def test_the_seed_acts_only_when_something_random_is_drawn():
      "so it would have no effect"),
     (lambda: simulate(lambda t, eta, nu: np.zeros(3), duration=0.05, alpha=3.0),
      "alpha=3.0 is invalid: expected an option that acts on this run: alpha is a gain of "
-     "the registered controllers ('pd', 'fsmc', 'hybrid') and a callable controller reads "
+     "the registered controllers ('pd', 'pid', 'fsmc', 'hybrid') and a callable controller reads "
      "none, so it would have no effect"),
     (lambda: simulate("pd", duration=0.05, params=AUVParams(Z_w=-50.0)),
      "params.Z_w=-50.0 is invalid: expected an option that acts on this run: the 'planar' "
@@ -240,7 +248,8 @@ def test_the_vehicles_are_values_and_vehicle_is_the_alias_of_dof():
     ({"scenario": {"dof": 6.0}},
      "RunConfig.dof=6.0 is invalid: expected 3 (planar) or 6 (free), an integer"),
     ({"controller": "hybird"},
-     "RunConfig.controller='hybird' is invalid: expected one of 'fsmc', 'hybrid', 'pd'; "
+     "RunConfig.controller='hybird' is invalid: expected one of 'fsmc', 'hybrid', 'pd', "
+     "'pid'; "
      "did you mean 'hybrid'?"),
     ({"engine": "mujocoo"},
      "RunConfig.engine='mujocoo' is invalid: expected one of 'analytic', 'mujoco'"),

@@ -52,6 +52,17 @@ GAIN_MODES: dict[str, tuple[str, tuple[str, ...]]] = {
 }
 
 
+# Gains of the free vehicle's four-axis laws only (a reference in depth).
+FOUR_AXIS_GAINS = ("observer", "observer_gain", "pid_kp", "pid_ki", "pid_kd")
+
+
+def _in_depth(reference) -> bool:
+    """Whether the scenario's ``reference`` (None: the default) moves in depth."""
+    from auv_mujoco.reference import make_reference
+
+    return reference is not None and getattr(make_reference(reference), "has_depth", False)
+
+
 @dataclasses.dataclass(frozen=True)
 class Inactive:
     """An option given to a run on which it has no effect: ``field`` (the keyword, or
@@ -99,6 +110,7 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
     out: list[Inactive] = []
     cls = None if controller is None else CONTROLLERS.lookup(controller)
     used = () if cls is None else tuple(cls.gains_used) + vehicle.gains
+    four_axis = vehicle.family == "free" and _in_depth(scenario_overrides.get("reference"))
     for name, value in gain_overrides.items():
         elsewhere = _other_vehicles(vehicle, "gains", name)
         if cls is None:
@@ -117,6 +129,9 @@ def inactive_options(*, vehicle: Vehicle, engine: str, controller: str | None, g
                    "the same run as full memory (memory_window=None)")
         elif in_plane and name in vehicle.gains:
             why = f"{name} regulates depth, roll and pitch, and {IN_PLANE}"
+        elif name in FOUR_AXIS_GAINS and not four_axis:
+            why = (f"{name} acts on the free vehicle tracking a reference in depth "
+                   "('helix' or 'lawnmower')")
         elif name in GAIN_MODES and getattr(gains, GAIN_MODES[name][0]) not in \
                 GAIN_MODES[name][1]:
             mode, values = GAIN_MODES[name]
