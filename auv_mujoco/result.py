@@ -54,7 +54,10 @@ class Result:
     (``simulate(..., sensors=...)``) has ``measured`` (N, k): what the controller saw of
     each measured component (:attr:`measured_names`, e.g. ``x``, ``y``), beside the
     true ``eta`` and ``nu``; ``metadata["sensors"]`` the sensors' settings. None for a
-    run on the exact state. A field of another shape raises :class:`ConfigError`
+    run on the exact state. A run with the free vehicle's disturbance observer
+    (``observer="disturbance"``) has ``disturbance_estimate`` (N, 3) [N], its body-frame
+    estimate of (X, Y, Z) at each sample, in memory only (:meth:`save` does not write
+    it; a loaded run has None). A field of another shape raises :class:`ConfigError`
     naming it."""
 
     t: np.ndarray
@@ -67,6 +70,7 @@ class Result:
     thrust_command: np.ndarray | None = None
     unmet: np.ndarray | None = None
     measured: np.ndarray | None = None
+    disturbance_estimate: np.ndarray | None = None
 
     def __post_init__(self):
         _check_shapes(self)
@@ -231,6 +235,10 @@ def _check_shapes(r: Result) -> None:
             raise ConfigError("Result.measured", f"array of shape {m_shape}",
                               f"shape ({n}, k): one row per sample, a column per measured "
                               "component")
+    if r.disturbance_estimate is not None and np.shape(r.disturbance_estimate) != (n, 3):
+        raise ConfigError("Result.disturbance_estimate",
+                          f"array of shape {np.shape(r.disturbance_estimate)}",
+                          f"shape ({n}, 3): the observer's (X, Y, Z) at each sample")
     records = (r.thrust, r.thrust_command, r.unmet)
     if all(a is None for a in records):
         return
