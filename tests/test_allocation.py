@@ -3,7 +3,10 @@ naming the thruster and the field; a layout that cannot push every controlled ax
 refused; the built-in layouts' configuration matrices against hand-computed columns;
 a feasible wrench reproduced to 1e-12 by the weighted pseudo-inverse (hypothesis); a
 saturated one solved optimally (the KKT conditions of bounded least squares, and no
-better point found by an independent solver); faults re-solved over what is left."""
+better point found by an independent solver); faults re-solved over what is left; DAQP's
+bounded optimum against scipy's bvls (the same objective to 1e-9, the same delivered
+wrench), and equal optima resolved by least weighted effort (against SLSQP), so the
+forces move continuously along a line of wrenches into saturation."""
 
 from __future__ import annotations
 
@@ -14,7 +17,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.optimize import minimize
+from scipy.optimize import lsq_linear, minimize
 
 from auv_mujoco.actuation import FREE_LAYOUT, PLANAR_LAYOUT, Thruster, ThrusterLayout
 from auv_mujoco.actuation.allocation import Allocator
@@ -84,24 +87,28 @@ def test_the_built_in_layouts_columns_by_hand():
     assert list(lower) == [-160.0] * 4 and list(upper) == [200.0] * 4
 
 
-wrench3 = st.tuples(*[st.floats(-150, 150, allow_nan=False)] * 3)
+wrench3 = st.tuples(*[st.floats(-100, 100, allow_nan=False)] * 3)
 
 
 @settings(max_examples=60, deadline=None)
 @given(wrench3, st.lists(st.floats(0.2, 5.0), min_size=4, max_size=4))
 def test_a_feasible_wrench_is_reproduced_exactly_with_least_weighted_effort(w, weights):
+    # |w| <= 100 per axis is within the planar thrusters' reach (each < 160 N unweighted)
     alloc = Allocator.for_layout(PLANAR_LAYOUT, PLANAR.slots, weights)
     out = alloc(w)
-    assert out.method == "pinv"
-    np.testing.assert_allclose(out.delivered, w, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(out.unmet, 0.0, atol=1e-12)
-    # least weighted effort: any other exact solution f + n (n in B's null space) costs more
-    b = alloc.matrix
+    b, lo, hi = alloc.matrix, alloc.lower, alloc.upper
+    f_pinv = alloc._pinv @ np.asarray(w)
+    assert out.method == ("pinv" if np.all((f_pinv >= lo) & (f_pinv <= hi)) else "lsq")
+    np.testing.assert_allclose(out.delivered, w, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(out.unmet, 0.0, atol=1e-9)
+    # least weighted effort: any other exact solution f + n within the limits (n in B's
+    # null space) costs more
     null = np.linalg.svd(b)[2][-1]
     cost = float(np.sum(np.asarray(weights) * out.forces ** 2))
-    for step in (-1.0, 1.0):
+    for step in (-1.0, -1e-3, 1e-3, 1.0):
         other = out.forces + step * null
-        assert np.sum(np.asarray(weights) * other ** 2) > cost
+        if np.all((other >= lo) & (other <= hi)):
+            assert np.sum(np.asarray(weights) * other ** 2) > cost - 1e-9 * (1 + cost)
 
 
 def _kkt_violation(b, w, f, lo, hi, tol=1e-7):
@@ -160,3 +167,61 @@ def test_saturation_by_hand_and_a_fault_re_solved():
     out = alloc([50.0, 0.0, 0.0])
     b = alloc.matrix
     np.testing.assert_allclose(b @ (out.forces * [0.5, 1, 1, 1]), [50, 0, 0], atol=1e-12)
+
+
+def _bvls(b, w, lo, hi):
+    return lsq_linear(b, w, bounds=(lo, hi), method="bvls", tol=1e-12).x
+
+
+@pytest.mark.parametrize("layout, vehicle, efficiency", [
+    (PLANAR_LAYOUT, PLANAR, None), (FREE_LAYOUT, FREE, None),
+    (FREE_LAYOUT, FREE, [1, 0.5, 1, 0, 1, 1, 0.25, 1]),  # two faults, one dead
+    (PLANAR_LAYOUT, PLANAR, [0, 0, 1, 1]),  # an axis lost: least squares only
+])
+def test_daqp_reaches_the_optimum_scipys_bvls_reaches(layout, vehicle, efficiency):
+    alloc = Allocator.for_layout(layout, vehicle.slots)
+    if efficiency is not None:
+        alloc.set_efficiency(efficiency)
+    e = np.ones(len(layout)) if efficiency is None else np.asarray(efficiency, float)
+    b = alloc.matrix * e
+    rng = np.random.default_rng(7)
+    for w in rng.uniform(-2500, 2500, (40, len(vehicle.slots))):
+        out = alloc(w)
+        assert out.method == "lsq"
+        assert np.all(out.forces >= alloc.lower) and np.all(out.forces <= alloc.upper)
+        ref = _bvls(b, w, alloc.lower, alloc.upper)
+        ours, theirs = 0.5 * np.sum(out.unmet ** 2), 0.5 * np.sum((b @ ref - w) ** 2)
+        assert abs(ours - theirs) <= 1e-9 * (1.0 + theirs)
+        # the delivered wrench of an optimum is unique: the same, whatever the forces
+        # (to 1e-8 of the wrench: both solvers stop within their tolerances)
+        np.testing.assert_allclose(out.delivered, b @ ref, rtol=0, atol=1e-8 * 2500)
+        assert np.all(out.forces[e == 0] == 0.0)
+    assert alloc.fallbacks == 0  # DAQP solved every one itself
+
+
+def test_equal_optima_are_resolved_by_least_weighted_effort_so_forces_are_continuous():
+    weights = [1.0, 1.0, 0.25, 3.0]
+    alloc = Allocator.for_layout(PLANAR_LAYOUT, PLANAR.slots, weights)
+    b, lo, hi = alloc.matrix, alloc.lower, alloc.upper
+    # feasible, but the weighted pseudo-inverse leaves the limits: among the exact
+    # solutions within them, the least weighted effort (an independent solver: SLSQP)
+    w = np.array([0.0, 143.0, -108.0])
+    out = alloc(w)
+    assert out.method == "lsq"
+    np.testing.assert_allclose(out.unmet, 0.0, atol=1e-9)
+    ref = minimize(lambda f: np.sum(np.asarray(weights) * f ** 2), np.zeros(4),
+                   jac=lambda f: 2 * np.asarray(weights) * f, method="SLSQP",
+                   bounds=list(zip(lo, hi, strict=True)),
+                   constraints=[{"type": "eq", "fun": lambda f: b @ f - w,
+                                 "jac": lambda f: b}],
+                   options=dict(ftol=1e-14, maxiter=500))
+    np.testing.assert_allclose(out.forces, ref.x, atol=1e-5)
+    # along a line from a feasible wrench through the pseudo-inverse's limit into
+    # saturation the forces move in steps of the order of the wrench's steps: no jump
+    # between equal optima
+    line = np.linspace(0.0, 6.0, 601)[:, None] * w
+    forces = np.array([alloc(v).forces for v in line])
+    methods = {alloc(v).method for v in line}
+    assert methods == {"pinv", "lsq"}
+    step = np.linalg.norm(line[1] - line[0])
+    assert np.abs(np.diff(forces, axis=0)).max() <= 5.0 * step

@@ -6,8 +6,8 @@
   :data:`PLANAR_LAYOUT` (4 vectored horizontal thrusters) and :data:`FREE_LAYOUT`
   (8 thrusters, 4 vectored horizontal and 4 vertical).
 - :mod:`.allocation`: wrench -> thruster forces (weighted pseudo-inverse, or bounded
-  least squares with :func:`scipy.optimize.lsq_linear` when limits bind), with the
-  wrench that could not be delivered.
+  least squares with DAQP when limits bind, equal optima resolved by least weighted
+  effort), with the wrench that could not be delivered.
 - :mod:`.dynamics`: the thrusters' dead band, limits, first-order lag and faults, stepped
   once per control step (the same numbers for every engine).
 """

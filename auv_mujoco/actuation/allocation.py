@@ -5,10 +5,23 @@
 
 1. by the weighted pseudo-inverse ``f = W^-1 B^T (B W^-1 B^T)^-1 w`` (the least
    weighted effort ``f^T W f`` that delivers ``w`` exactly) when that ``f`` is within
-   every thruster's limits;
-2. else by bounded least squares, ``min ||B f - w||`` over ``lower <= f <= upper``,
-   with :func:`scipy.optimize.lsq_linear` (a maintained, tested solver with the KKT
-   guarantees we need; writing our own active-set method would be code to get wrong).
+   every thruster's limits: a precomputed matrix, applied with the bounds check and the
+   delivered wrench in one compiled kernel into buffers held by the allocator;
+2. else by bounded least squares in two stages, both with DAQP (``daqp``, a dual
+   active-set solver for small dense QPs, its workspace set up once per fault state):
+
+   a. ``min 1/2 ||B f - w||^2`` over ``lower <= f <= upper`` (``H = B^T B`` is singular
+      when there are more thrusters than axes: DAQP's proximal-point iterations, run
+      to 1e-12 N); the wrench ``d = B f`` it delivers is unique (the projection of
+      ``w`` onto the wrenches the thrusters can give), the forces need not be;
+   b. ties: ``min 1/2 f^T W f`` over the same bounds with ``B f = d`` (equalities), the
+      one least-weighted-effort force vector among the optima, so the forces are a
+      continuous function of ``w`` (they do not jump between equal optima from one step
+      to the next) and meet the pseudo-inverse where it leaves the limits.
+
+   If DAQP reports a failure the stage falls back to
+   :func:`scipy.optimize.lsq_linear` (``bvls``) for (a), or keeps (a)'s forces for (b)
+   (counted in :attr:`Allocator.fallbacks`).
 
 Faults: ``efficiency`` (k,) in [0, 1] scales each thruster's column (a thruster at
 ``e`` gives ``e f``): the allocation re-solves over what is left, a thruster at 0 is
@@ -21,12 +34,21 @@ from __future__ import annotations
 
 import dataclasses
 
+import daqp
 import numpy as np
 from scipy.optimize import lsq_linear
 
 from auv_mujoco.errors import ConfigError
+from auv_mujoco.laws.jit import kernel
 
 __all__ = ["Allocation", "Allocator"]
+
+_EQUALITY = 5  # DAQP's sense flag of an equality constraint
+# (a): H singular, proximal iterations (eps_prox) run until the iterate moves less than
+# eta_prox [N]; DAQP's default 1e-6 leaves ~1e-7 N of a feasible wrench undelivered
+_STAGE_A = {"eps_prox": 1e-3, "eta_prox": 1e-12, "primal_tol": 1e-10}
+# (b): H = W, positive definite
+_STAGE_B = {"eps_prox": 0.0, "primal_tol": 1e-10, "eq_reduction": -1}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,10 +63,42 @@ class Allocation:
     method: str
 
 
+@kernel(__file__)
+def _unmet_into(b, w, forces, unmet):
+    """``unmet = w - b @ forces``."""
+    m, k = b.shape
+    for i in range(m):
+        s = 0.0
+        for j in range(k):
+            s += b[i, j] * forces[j]
+        unmet[i] = w[i] - s
+
+
+@kernel(__file__)
+def _pinv_into(pinv, b, lo, hi, w, forces, unmet):
+    """``forces = pinv @ w``; if within ``[lo, hi]``: ``unmet = w - b @ forces`` and
+    True, else False (``forces`` then holds the out-of-bounds pseudo-inverse)."""
+    k, m = pinv.shape
+    inside = True
+    for j in range(k):
+        s = 0.0
+        for i in range(m):
+            s += pinv[j, i] * w[i]
+        forces[j] = s
+        if s < lo[j] or s > hi[j]:
+            inside = False
+    if inside:
+        _unmet_into(b, w, forces, unmet)
+    return inside
+
+
 class Allocator:
     """Allocation for one layout and vehicle (module docstring): ``matrix`` (m, k),
     ``lower``/``upper`` (k,) the force limits [N], ``weights`` (k,) > 0 the effort
-    weights of the pseudo-inverse (default: all 1)."""
+    weights (default: all 1).
+
+    :meth:`solve_into` writes a solve into caller-held buffers (the closed loop);
+    calling the allocator returns a fresh :class:`Allocation`."""
 
     def __init__(self, matrix, lower, upper, weights=None):
         self.matrix = np.array(matrix, dtype=float)
@@ -58,6 +112,8 @@ class Allocator:
         if not np.all(np.isfinite(w)) or np.any(w <= 0):
             raise ConfigError("allocation weights", weights, "k finite weights > 0")
         self.weights = w
+        self.fallbacks = 0
+        self._w = np.zeros(m)
         self._efficiency = None
         self.set_efficiency(np.ones(k))
 
@@ -69,39 +125,95 @@ class Allocator:
     def set_efficiency(self, efficiency) -> None:
         """Re-plan for thrusters giving ``efficiency`` (k,) in [0, 1] of their force."""
         e = np.array(efficiency, dtype=float).reshape(self.matrix.shape[1])
-        if np.array_equal(e, self._efficiency):
+        if self._efficiency is not None and np.array_equal(e, self._efficiency):
             return
         self._efficiency = e
-        self._live = np.flatnonzero(e > 0.0)
-        b = self.matrix[:, self._live] * e[self._live]
+        m, k = self.matrix.shape
+        live = np.flatnonzero(e > 0.0)
+        self._live = live
+        self._b_full = self.matrix * e  # a dead thruster's column is 0
+        b = self._b_full[:, live]
         self._b = b
-        self._lo, self._hi = self.lower[self._live], self.upper[self._live]
-        winv = 1.0 / self.weights[self._live]
+        self._lo, self._hi = self.lower[live], self.upper[live]
+        winv = 1.0 / self.weights[live]
         gram = (b * winv) @ b.T
-        if np.linalg.matrix_rank(gram) < b.shape[0]:
-            self._pinv = None  # the faults took an axis away: least squares only
-        else:
-            self._pinv = (winv[:, None] * b.T) @ np.linalg.inv(gram)
+        self._pinv = np.zeros((k, m))
+        self._feasible = bool(np.linalg.matrix_rank(gram) == m)
+        if self._feasible:
+            self._pinv[live] = (winv[:, None] * b.T) @ np.linalg.inv(gram)
+        # else the faults took an axis away: bounded least squares only
+        self._setup_qp()
+
+    def _setup_qp(self) -> None:
+        """DAQP's two workspaces for the live thrusters (module docstring, 2a and 2b).
+        DAQP keeps pointers to the arrays it is given: they live on the allocator and
+        are updated in place."""
+        b, n = self._b, len(self._live)
+        self._qp1 = self._qp2 = None
+        if n == 0:
+            return
+        # (b) needs independent equality rows: B's row space (a fault may remove a rank)
+        u, s, _ = np.linalg.svd(b, full_matrices=False)
+        rank = int(np.sum(s > s[0] * 1e-12)) if s.size and s[0] > 0 else 0
+        self._rows = np.ascontiguousarray(u[:, :rank].T)
+        self._h1 = np.ascontiguousarray(b.T @ b)
+        self._f1 = np.zeros(n)
+        self._a1 = np.zeros((0, n))
+        self._hi1, self._lo1 = self._hi.copy(), self._lo.copy()
+        self._sense1 = np.zeros(n, dtype=np.int32)
+        self._qp1 = daqp.Model()
+        self._qp1.settings = _STAGE_A
+        self._qp1.setup(self._h1, self._f1, self._a1, self._hi1, self._lo1, self._sense1)
+        self._h2 = np.ascontiguousarray(np.diag(self.weights[self._live]))
+        self._f2 = np.zeros(n)
+        self._a2 = np.ascontiguousarray(self._rows @ b)
+        self._hi2 = np.concatenate([self._hi, np.zeros(rank)])
+        self._lo2 = np.concatenate([self._lo, np.zeros(rank)])
+        self._sense2 = np.concatenate([np.zeros(n, np.int32),
+                                       np.full(rank, _EQUALITY, np.int32)])
+        self._qp2 = daqp.Model()
+        self._qp2.settings = _STAGE_B
+        self._qp2.setup(self._h2, self._f2, self._a2, self._hi2, self._lo2, self._sense2)
 
     def __call__(self, wrench) -> Allocation:
-        w = np.asarray(wrench, dtype=float)
-        f_live = None
-        method = "pinv"
-        if self._pinv is not None:
-            f_live = self._pinv @ w
-            if np.any(f_live < self._lo) or np.any(f_live > self._hi):
-                f_live = None
-        if f_live is None:
-            method = "lsq"
-            f_live = self._bounded(w)
-        forces = np.zeros(self.matrix.shape[1])
-        forces[self._live] = f_live
-        delivered = self._b @ f_live
-        return Allocation(forces, delivered, w - delivered, method)
+        m, k = self.matrix.shape
+        forces, unmet = np.zeros(k), np.zeros(m)
+        w = np.array(wrench, dtype=float).reshape(m)
+        pinv = self.solve_into(w, forces, unmet)
+        return Allocation(forces, w - unmet, unmet, "pinv" if pinv else "lsq")
+
+    def solve_into(self, wrench: np.ndarray, forces: np.ndarray, unmet: np.ndarray) -> bool:
+        """Allocate ``wrench`` (m,) float: the commands into ``forces`` (k,), the wrench
+        not delivered into ``unmet`` (m,); True when the pseudo-inverse delivered it
+        (step 1), False when the limits bound (step 2)."""
+        if self._feasible and _pinv_into(self._pinv, self._b_full, self.lower, self.upper,
+                                         wrench, forces, unmet):
+            return True
+        forces[:] = 0.0
+        forces[self._live] = self._bounded(wrench)
+        _unmet_into(self._b_full, wrench, forces, unmet)
+        return False
 
     def _bounded(self, w: np.ndarray) -> np.ndarray:
-        if self._b.shape[1] == 0:
+        if self._qp1 is None:
             return np.zeros(0)
-        sol = lsq_linear(self._b, w, bounds=(self._lo, self._hi), method="bvls",
-                         tol=1e-12)
-        return np.clip(sol.x, self._lo, self._hi)
+        b, lo, hi = self._b, self._lo, self._hi
+        np.dot(b.T, w, out=self._f1)
+        np.negative(self._f1, out=self._f1)
+        self._qp1.update(f=self._f1)  # warm: the last solve's active set
+        f, _, flag, _ = self._qp1.solve()
+        if flag < 1:
+            self.fallbacks += 1
+            f = lsq_linear(b, w, bounds=(lo, hi), method="bvls", tol=1e-12).x
+        f = np.clip(f, lo, hi)
+        if self._rows.shape[0] == 0:
+            return f
+        d = self._rows @ (b @ f)
+        self._hi2[len(f):] = d
+        self._lo2[len(f):] = d
+        self._qp2.update(bupper=self._hi2, blower=self._lo2)
+        g, _, flag, _ = self._qp2.solve()
+        if flag < 1:
+            self.fallbacks += 1
+            return f
+        return np.clip(g, lo, hi)

@@ -112,6 +112,7 @@ class Actuation:
         self.a = np.zeros(len(self.layout))
         self.efficiency = np.ones(len(self.layout))
         self._next_fault = 0
+        self.allocator.set_efficiency(self.efficiency)
 
     def step(self, n: int, t: float, wrench) -> np.ndarray:
         """Allocate ``wrench`` at sample ``n`` (time ``t``), advance the thrusters one
@@ -120,15 +121,14 @@ class Actuation:
             index, _, eff = self.faults[self._next_fault]
             self.efficiency[index] = eff
             self._next_fault += 1
-        self.allocator.set_efficiency(self.efficiency)
-        plan = self.allocator(wrench)
-        u = np.where(np.abs(plan.forces) < self.dead_band, 0.0, plan.forces)
-        u = np.clip(u, self.lower, self.upper)
+            self.allocator.set_efficiency(self.efficiency)
+        u = self.commanded[n]
+        self.allocator.solve_into(np.asarray(wrench, dtype=float), u, self.unmet[n])
+        u[np.abs(u) < self.dead_band] = 0.0
+        np.clip(u, self.lower, self.upper, out=u)
         self.a += (u - self.a) * self.alpha
-        given = self.efficiency * self.a
-        self.commanded[n] = u
-        self.thrust[n] = given
-        self.unmet[n] = plan.unmet
+        given = self.thrust[n]
+        np.multiply(self.efficiency, self.a, out=given)
         return given
 
     def metadata(self) -> dict:
