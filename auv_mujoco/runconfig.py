@@ -24,6 +24,7 @@ import dataclasses
 import functools
 from pathlib import Path
 
+from auv_mujoco.actuation.dynamics import actuated_key
 from auv_mujoco.controllers import ControllerGains
 from auv_mujoco.engines import ENGINES
 from auv_mujoco.errors import ConfigError
@@ -211,6 +212,12 @@ class RunConfig:
         if not isinstance(data, dict):
             raise ConfigError("RunConfig", shown(data), "a mapping of RunConfig fields")
         names = [f.name for f in dataclasses.fields(cls)]
+        if isinstance(data.get("actuation"), dict):  # runs saved before thrusters were
+            data = dict(data)                       # scenario fields
+            actuation = data.pop("actuation")
+            data["scenario"] = {**data.get("scenario", {}),
+                                "actuators": actuation.get("actuators"),
+                                "thruster_faults": actuation.get("faults", [])}
         for key in data:
             if not isinstance(key, str) or key not in names:
                 close = closest_name(key, names) if isinstance(key, str) else None
@@ -232,7 +239,11 @@ class RunConfig:
         the ``config_hash`` in every saved run's metadata."""
         config = hashed_form(self.to_dict())
         del config["t_from"]
-        return config_hash({"run": config})
+        actuation = config.pop("actuation", None)
+        key = config_hash({"run": config})
+        # with thrusters: the key of the same run on ideal forces and its thrusters,
+        # hashed together (actuated_key), as simulate() has keyed such runs from the start
+        return key if actuation is None else actuated_key(key, actuation)
 
     @classmethod
     def from_options(cls, controller: str, engine: str = "analytic", *,
@@ -293,6 +304,7 @@ def hashed_form(config: dict) -> dict:
     had names, so saved runs and sweep records keep their hashes; any other vehicle by
     its name and its value (family, slots, model, motors and nominal parameters), so a
     vehicle registered again under the same name with other data is another run."""
+    config = _actuated(config)
     scenario = config.get("scenario", {})
     alias = dof_alias(scenario["vehicle"]) if "vehicle" in scenario else None
     if alias is None:
@@ -304,6 +316,22 @@ def hashed_form(config: dict) -> dict:
             "actuators": list(v.actuators), "defaults": v.defaults.as_dict()}}
     scenario = {k: v for k, v in scenario.items() if k != "vehicle"}
     return {**config, "scenario": {**scenario, "dof": alias}}
+
+
+def _actuated(config: dict) -> dict:
+    """A run with thrusters: its scenario without ``actuators`` and
+    ``thruster_faults``, and ``actuation``, the layout and faults as
+    :func:`~auv_mujoco.actuation.dynamics.actuation_metadata` records them (so the key
+    holds the layout's values, not only the vehicle's name)."""
+    scenario = config.get("scenario", {})
+    if scenario.get("actuators", "ideal") == "ideal":
+        return config
+    from auv_mujoco.actuation.dynamics import actuation_metadata, check_faults, fault_dicts
+
+    layout = vehicle_named(scenario.get("vehicle", "planar")).thrusters
+    faults = check_faults(fault_dicts(scenario.get("thruster_faults", ())), layout)
+    rest = {k: v for k, v in scenario.items() if k not in ("actuators", "thruster_faults")}
+    return {**config, "scenario": rest, "actuation": actuation_metadata(layout, faults)}
 
 
 def given_options(kwargs: dict, engine: str = "analytic") -> dict:

@@ -124,6 +124,11 @@ class Scenario:
     ``thrust_offset`` the thrust line's point relative to the centre of gravity [m],
     each component in [-1, 1] (the free vehicle only); ``current`` None (still water)
     or a :class:`~auv_mujoco.current.Current` (or a mapping of its fields).
+    ``actuators`` ``"ideal"`` (the controller's body-frame forces act as they are) or
+    ``"thrusters"`` (the vehicle's thrusters, docs/thrusters.md); ``thruster_faults``
+    with thrusters, ``{"thruster": index or name, "at": t [s], "efficiency": e in
+    [0, 1]}`` entries, stored by time as ``(("at", t), ("efficiency", e), ("thruster",
+    name))``.
     """
 
     duration: float = 100.0
@@ -139,6 +144,8 @@ class Scenario:
     vehicle: str = "planar"
     thrust_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     current: Current | None = None
+    actuators: str = "ideal"
+    thruster_faults: tuple = ()
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -178,8 +185,26 @@ class Scenario:
                               + " or ".join(f"{v.dof}-DOF vehicle: {_spelled(v)}"
                                             for v in owners) + ")")
         set_(self, "current", as_current(self.current))
+        self._check_actuation(vehicle)
         set_(self, "position_limit", check_positive(p + "position_limit", self.position_limit))
         set_(self, "velocity_limit", check_positive(p + "velocity_limit", self.velocity_limit))
+
+    def _check_actuation(self, vehicle: Vehicle) -> None:
+        from auv_mujoco.actuation.dynamics import canonical_faults, check_actuators
+
+        actuators = check_actuators(self.actuators)
+        if actuators == "thrusters" and vehicle.thrusters is None:
+            raise ConfigError("actuators", actuators,
+                              f"'ideal' for vehicle {vehicle.name!r} (it has no thruster "
+                              "layout)")
+        faults = () if self.thruster_faults is None else self.thruster_faults
+        if actuators == "ideal":
+            if not (isinstance(faults, (list, tuple)) and len(faults) == 0):
+                raise ConfigError("thruster_faults", faults, 'none unless actuators='
+                                  '"thrusters" (ideal forces have no thrusters)')
+        else:
+            faults = canonical_faults(faults, vehicle.thrusters, self.duration)
+        object.__setattr__(self, "thruster_faults", faults)
 
     @property
     def n_steps(self) -> int:

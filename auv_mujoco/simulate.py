@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from auv_mujoco.actuation.dynamics import Actuation, actuated_key, check_actuators, check_faults
+from auv_mujoco.actuation.dynamics import Actuation, check_actuators, check_faults, fault_dicts
 from auv_mujoco.checks import STATE_NAMES, check_state, check_tau
 from auv_mujoco.compiled import run_compiled, unsupported_reason
 from auv_mujoco.controllers import CONTROLLERS, ControllerGains, make_controller
@@ -54,7 +54,9 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     body-frame forces act as they are) or ``"thrusters"`` (they are allocated to the
     vehicle's thrusters, ``Vehicle.thrusters``, with their limits, dead band and lag;
     the pure-numpy loop; docs/thrusters.md); ``thruster_faults``: with thrusters, a list
-    of ``{"thruster": index or name, "at": t [s], "efficiency": e in [0, 1]}``.
+    of ``{"thruster": index or name, "at": t [s], "efficiency": e in [0, 1]}``. Both are
+    :class:`Scenario` fields (a run's configuration file, its RunConfig and a sweep's
+    scenario hold them too).
     """
     if isinstance(controller, RunConfig):
         if actuators != "ideal" or thruster_faults is not None:
@@ -62,9 +64,14 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
         return _simulate_config(controller, engine, compiled, duration, dt, seed, noise_std,
                                 params, gains, options)
     actuators = check_actuators(actuators)
-    if actuators == "ideal" and thruster_faults is not None:
+    if actuators == "ideal" and thruster_faults is not None and (
+            not isinstance(thruster_faults, (list, tuple)) or len(thruster_faults)):
         raise ConfigError("thruster_faults", thruster_faults,
                           'None unless actuators="thrusters" (ideal forces have no thrusters)')
+    if actuators != "ideal":  # Scenario fields (checked there, with the vehicle's layout)
+        options = {**options, "actuators": actuators}
+        if thruster_faults is not None:
+            options["thruster_faults"] = thruster_faults
     scenario, params, gains, e_opts = resolve(engine, duration=duration, dt=dt, seed=seed,
                                               noise_std=noise_std, params=params, gains=gains,
                                               **options)
@@ -86,12 +93,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     # The run's canonical description, checked before anything is built: names, types
     # and the option table (an option without effect on this run is refused).
     run = RunConfig.of(run_name, engine, scenario, params, gains, e_opts)
-    layout = vehicle_of(scenario).thrusters if actuators == "thrusters" else None
-    if actuators == "thrusters" and layout is None:
-        raise ConfigError("actuators", actuators,
-                          f"'ideal' for vehicle {vehicle_of(scenario).name!r} (it has no "
-                          "thruster layout)")
-    faults = (check_faults(thruster_faults, layout, scenario.duration)
+    layout = vehicle_of(scenario).thrusters if scenario.actuators == "thrusters" else None
+    faults = (check_faults(fault_dicts(scenario.thruster_faults), layout, scenario.duration)
               if layout is not None else ())
     check_run_memory(scenario)
     plant = params.perturbed(dict(scenario.plant_perturbation))
@@ -134,8 +137,6 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     records = {}
     if actuation is not None:
         metadata["actuators"] = actuation.metadata()
-        metadata["run"]["actuation"] = actuation.metadata()
-        metadata["config_hash"] = actuated_key(run.run_key(), actuation.metadata())
         records = dict(thrust=actuation.thrust, thrust_command=actuation.commanded,
                        unmet=actuation.unmet)
     metadata.update(seed=scenario.seed, versions=versions(), wall_s=clock.run_s,

@@ -31,8 +31,8 @@ from auv_mujoco.actuation.layout import ThrusterLayout
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.versions import config_hash
 
-__all__ = ["ACTUATORS", "Actuation", "Fault", "actuated_key", "check_actuators",
-           "check_faults"]
+__all__ = ["ACTUATORS", "Actuation", "Fault", "actuated_key", "actuation_metadata",
+           "canonical_faults", "check_actuators", "check_faults", "fault_dicts"]
 
 ACTUATORS = ("ideal", "thrusters")  # simulate(..., actuators=...)
 Fault = tuple  # (thruster index, at [s], efficiency)
@@ -43,6 +43,38 @@ def actuated_key(run_key: str, actuation: dict) -> str:
     thrusters) and its layout and faults (:meth:`Actuation.metadata`), hashed together,
     so a run with thrusters never shares a key with the same run on ideal forces."""
     return config_hash({"run_key": run_key, "actuation": actuation})
+
+
+def actuation_metadata(layout: ThrusterLayout, faults) -> dict:
+    """A run's thrusters as recorded and hashed: the layout and the faults (``faults``
+    from :func:`check_faults`, thrusters by name)."""
+    return {"actuators": "thrusters", "layout": layout.as_dict(),
+            "faults": [{"thruster": layout.names[i], "at": at, "efficiency": e}
+                       for i, at, e in faults]}
+
+
+def fault_dicts(faults) -> list:
+    """``thruster_faults`` entries as dicts: each given as a dict, or as the
+    ``((key, value), ...)`` pairs a :class:`~auv_mujoco.scenario.Scenario` stores (lists
+    of pairs once saved as JSON); anything else is left for :func:`check_faults` to
+    refuse."""
+    if not isinstance(faults, (list, tuple)):
+        return faults
+    out = []
+    for fault in faults:
+        if isinstance(fault, (list, tuple)) and all(
+                isinstance(p, (list, tuple)) and len(p) == 2 and isinstance(p[0], str)
+                for p in fault):
+            fault = dict(fault)
+        out.append(fault)
+    return out
+
+
+def canonical_faults(faults, layout: ThrusterLayout, duration: float = math.inf) -> tuple:
+    """``thruster_faults`` checked (:func:`check_faults`) in their one stored form: by
+    time, each ``(("at", t), ("efficiency", e), ("thruster", name))``."""
+    return tuple((("at", at), ("efficiency", e), ("thruster", layout.names[i]))
+                 for i, at, e in check_faults(fault_dicts(faults), layout, duration))
 
 
 def check_actuators(value) -> str:
@@ -132,6 +164,4 @@ class Actuation:
         return given
 
     def metadata(self) -> dict:
-        return {"actuators": "thrusters", "layout": self.layout.as_dict(),
-                "faults": [{"thruster": self.layout.names[i], "at": at, "efficiency": e}
-                           for i, at, e in self.faults]}
+        return actuation_metadata(self.layout, self.faults)

@@ -10,6 +10,7 @@ import argparse
 import dataclasses
 from pathlib import Path
 
+from auv_mujoco.actuation.dynamics import ACTUATORS
 from auv_mujoco.clitools import CommandParser, comma_list, number
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.engines import ENGINES
@@ -92,6 +93,24 @@ def _names(registry, *, allow_none: bool = False):
     return parse
 
 
+def thruster_fault(text: str) -> tuple[str, dict]:
+    """``--thruster-fault THRUSTER@T:EFFICIENCY`` -> ``(text, {"thruster": name or index,
+    "at": T, "efficiency": E})``; the thruster and the ranges are checked with the
+    vehicle's layout (:func:`auv_mujoco.run.job.checked_faults`)."""
+    thruster, at_sep, rest = text.partition("@")
+    at, eff_sep, efficiency = rest.partition(":")
+    try:
+        if not (thruster and at_sep and eff_sep):
+            raise ValueError
+        fault = {"thruster": int(thruster) if thruster.isdigit() else thruster,
+                 "at": float(at), "efficiency": float(efficiency)}
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected THRUSTER@T:EFFICIENCY, a thruster's name or index, a "
+            "time [s] and a share of its force in [0, 1] (e.g. front_port@10:0.5)") from None
+    return text, fault
+
+
 def _study_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("study")
     g.add_argument("--controller", type=_names(CONTROLLERS), default=("fsmc", "hybrid", "pd"),
@@ -123,6 +142,15 @@ def _study_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--six-dof-controller", type=_names(CONTROLLERS), default=None,
                    metavar="NAME[,NAME...]", help="controllers of the 6-DOF study "
                    "(default hybrid)")
+    g.add_argument("--actuators", choices=ACTUATORS, default=None,
+                   help="ideal body-frame forces, or the vehicle's thrusters with their "
+                        "limits, dead band and lag (default: the config file's, else "
+                        "ideal)")
+    g.add_argument("--thruster-fault", type=thruster_fault, action="append", default=None,
+                   metavar="THRUSTER@T:EFFICIENCY",
+                   help="with --actuators thrusters: from T [s] on, the thruster (a name "
+                        "or an index) gives EFFICIENCY in [0, 1] of its force; repeatable "
+                        "(e.g. front_port@10:0.5)")
     g.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
                    help="TOML file with [vehicle], [controller], [scenario]; the options "
                         "above override its scenario")

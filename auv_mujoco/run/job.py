@@ -91,9 +91,38 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
                           ("noise", "noise_std")):
         if getattr(args, option) is not None:
             kwargs[field] = getattr(args, option)
+    if args.actuators is not None:
+        kwargs["actuators"] = args.actuators
+    if args.thruster_fault:
+        kwargs["thruster_faults"] = [fault for _, fault in args.thruster_fault]
     scenario_fields = {k: v for k, v in kwargs.items() if k in Scenario.field_names()}
+    checked_faults(args, scenario_fields)  # on each studied vehicle, named as the option
+    if args.thruster_fault:
+        scenario_fields.pop("thruster_faults")
     Scenario(**scenario_fields)  # validate now: a bad value fails before any run
     return kwargs
+
+
+def checked_faults(args: argparse.Namespace, scenario_fields: dict) -> None:
+    """``--thruster-fault``: only with thrusters, and each one a thruster of every
+    studied vehicle's layout, within the run; else one ConfigError naming the option and
+    the value as given."""
+    if not args.thruster_fault:
+        return
+    if scenario_fields.get("actuators", "ideal") != "thrusters":
+        raise ConfigError("--thruster-fault", args.thruster_fault[0][0],
+                          "a fault of a run with thrusters (add --actuators thrusters)")
+    fields = {k: v for k, v in scenario_fields.items() if k not in ("vehicle", "dof")}
+    for vehicle in studied_vehicles(args.dof):
+        try:
+            Scenario(**fields, vehicle=vehicle.name)
+        except ConfigError as exc:
+            index, _, part = exc.field.removeprefix("thruster_faults[").partition("]")
+            if not (exc.field.startswith("thruster_faults[") and index.isdigit()):
+                raise
+            raise ConfigError("--thruster-fault", args.thruster_fault[int(index)][0],
+                              f"{exc.expected} ({part.lstrip('.') or 'the fault'}, on "
+                              f"the {vehicle.name} vehicle)") from None
 
 
 def prepare(args: argparse.Namespace) -> Job:
