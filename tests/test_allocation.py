@@ -197,6 +197,8 @@ def test_daqp_reaches_the_optimum_scipys_bvls_reaches(layout, vehicle, efficienc
         np.testing.assert_allclose(out.delivered, b @ ref, rtol=0, atol=1e-8 * 2500)
         assert np.all(out.forces[e == 0] == 0.0)
     assert alloc.fallbacks == 0  # DAQP solved every one itself
+    with pytest.raises(ConfigError, match=r"wrench=.* is invalid: expected \d finite values"):
+        alloc([float("nan")] * len(vehicle.slots))
 
 
 def test_equal_optima_are_resolved_by_least_weighted_effort_so_forces_are_continuous():

@@ -179,13 +179,18 @@ class Allocator:
         m, k = self.matrix.shape
         forces, unmet = np.zeros(k), np.zeros(m)
         w = np.array(wrench, dtype=float).reshape(m)
+        if not np.all(np.isfinite(w)):
+            raise ConfigError("wrench", wrench, f"{m} finite values (the loop stops a "
+                              "diverging run before allocation)")
         pinv = self.solve_into(w, forces, unmet)
         return Allocation(forces, w - unmet, unmet, "pinv" if pinv else "lsq")
 
     def solve_into(self, wrench: np.ndarray, forces: np.ndarray, unmet: np.ndarray) -> bool:
         """Allocate ``wrench`` (m,) float: the commands into ``forces`` (k,), the wrench
         not delivered into ``unmet`` (m,); True when the pseudo-inverse delivered it
-        (step 1), False when the limits bound (step 2)."""
+        (step 1), False when the limits bound (step 2). ``wrench`` must be finite (the
+        closed loop's ``check_tau`` has checked it; calling the allocator checks it).
+        Past ~1e5 N DAQP sometimes reports a failure: the bvls fallback then solves it."""
         if self._feasible and _pinv_into(self._pinv, self._b_full, self.lower, self.upper,
                                          wrench, forces, unmet):
             return True
