@@ -44,8 +44,9 @@ def _per_call(call, wrenches) -> float:
 def _allocation_costs(vehicle, feasible, saturating) -> None:
     alloc = Allocator.for_layout(vehicle.thrusters, vehicle.slots)
     m, k = len(vehicle.slots), len(vehicle.thrusters)
-    assert {alloc(w).method for w in feasible} == {"pinv"}
-    assert {alloc(w).method for w in saturating} == {"lsq"}
+    # each path on the wrenches that take it (a rare large draw is still feasible)
+    feasible = [w for w in feasible if alloc(w).method == "pinv"]
+    saturating = [w for w in saturating if alloc(w).method == "lsq"]
     forces, unmet = np.zeros(k), np.zeros(m)
     into = _per_call(lambda w: alloc.solve_into(w, forces, unmet), feasible)
     call = _per_call(alloc, feasible)
