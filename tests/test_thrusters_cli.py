@@ -136,6 +136,17 @@ def test_bad_thruster_options_are_one_line_naming_the_option_and_exit_2(
     assert not (tmp_path / "out").exists()
 
 
+def test_ideal_forces_over_a_files_faults_name_the_option(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(execute_module, "simulate", _must_not_simulate)
+    path = _toml(tmp_path, 'actuators = "thrusters"\nthruster_faults = [{thruster = 0, '
+                           'at = 0.1, efficiency = 0.5}]\n')
+    assert main([*RUN, "--actuators", "ideal", "--config", str(path),
+                 "--out", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        f"error: --actuators='ideal' is invalid: expected 'thrusters' with the "
+        f"thruster_faults of {path} (ideal forces have no thrusters)"]
+
+
 def test_a_run_with_thrusters_and_a_fault_saves_them_with_its_hash(tmp_path):
     out = tmp_path / "out"
     assert main([*RUN, "--actuators", "thrusters", "--thruster-fault", "front_port@0.1:0.5",

@@ -92,6 +92,10 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
         if getattr(args, option) is not None:
             kwargs[field] = getattr(args, option)
     if args.actuators is not None:
+        if args.actuators == "ideal" and kwargs.get("thruster_faults"):
+            raise ConfigError("--actuators", args.actuators,
+                              f"'thrusters' with the thruster_faults of {args.config} (ideal "
+                              "forces have no thrusters)")
         kwargs["actuators"] = args.actuators
     if args.thruster_fault:
         kwargs["thruster_faults"] = [fault for _, fault in args.thruster_fault]
