@@ -23,7 +23,8 @@ QUICK = {"duration": 0.05, "dt": 0.01}
     ({"engine": "mujoco", "model_path": 5}, "model_path=5 is invalid: expected a file path "
                                             "(a string)"),
     ({"reference": np.zeros(3)}, "Scenario.reference='array(shape=(3,), dtype=float64)' is "
-                                 "invalid: expected one of 'paper', 'circle'"),
+                                 "invalid: expected one of 'paper', 'circle', 'helix', "
+                                 "'lawnmower'"),
     ({"eta0": np.zeros((3, 1))}, "Scenario.eta0='array(shape=(3, 1), dtype=float64)' is "
                                  "invalid: expected a sequence of 3 numbers"),
     ({"seed": np.float64(3.0)}, "Scenario.seed=np.float64(3.0) is invalid: expected an "
