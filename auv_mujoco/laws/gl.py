@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from auv_mujoco.laws.jit import law
 
-__all__ = ["gl_pending", "gl_push", "pending_row"]
+__all__ = ["gl_pending", "gl_push", "pending_pair", "pending_row"]
 
 
 @law
@@ -33,10 +33,42 @@ def pending_row(xs, acc, w, head, n, d):
 
 
 @law
+def pending_pair(xs, acc, w, head, n):
+    """Rows 0 and 1 of :func:`pending_row` in one pass: the same four chains per row,
+    each in the same order, so both values are bit for bit ``pending_row``'s; the eight
+    independent chains overlap (the head sum is bound by the latency of its additions,
+    not by their count)."""
+    k = min(n, head)
+    a0 = a1 = a2 = a3 = 0.0
+    b0 = b1 = b2 = b3 = 0.0
+    j = 1
+    while j + 3 <= k:
+        w0, w1, w2, w3 = w[j], w[j + 1], w[j + 2], w[j + 3]
+        a0 += w0 * xs[0, n - j]
+        a1 += w1 * xs[0, n - j - 1]
+        a2 += w2 * xs[0, n - j - 2]
+        a3 += w3 * xs[0, n - j - 3]
+        b0 += w0 * xs[1, n - j]
+        b1 += w1 * xs[1, n - j - 1]
+        b2 += w2 * xs[1, n - j - 2]
+        b3 += w3 * xs[1, n - j - 3]
+        j += 4
+    if j <= k:
+        a0 += w[j] * xs[0, n - j]
+        b0 += w[j] * xs[1, n - j]
+    if j + 1 <= k:
+        a1 += w[j + 1] * xs[0, n - j - 1]
+        b1 += w[j + 1] * xs[1, n - j - 1]
+    if j + 2 <= k:
+        a2 += w[j + 2] * xs[0, n - j - 2]
+        b2 += w[j + 2] * xs[1, n - j - 2]
+    return acc[0, n] + ((a0 + a1) + (a2 + a3)), acc[1, n] + ((b0 + b1) + (b2 + b3))
+
+
+@law
 def gl_pending(op, n):
     """(x, y) pending sum for sample n of a two-row operator (:class:`GLArrays`)."""
-    return (pending_row(op.samples, op.accumulator, op.weights, op.head, n, 0),
-            pending_row(op.samples, op.accumulator, op.weights, op.head, n, 1))
+    return pending_pair(op.samples, op.accumulator, op.weights, op.head, n)
 
 
 @law
