@@ -17,7 +17,9 @@ printed, and the targets are ratios or walls of this run):
   (``OPENBLAS_NUM_THREADS=1`` unless set): the compiled loop uses one core, and BLAS
   threads on a shared 2-core machine make the direct sums erratic;
 - the kernels' compile time: import and first ``simulate()`` in a fresh process with an
-  empty numba cache, then with the cache it wrote (``cache=True``);
+  empty numba cache, then with the cache it wrote (``cache=True``); and each kernel the
+  main job needs compiled in turn in one fresh process with ``NUMBA_CACHE_DIR`` a fresh
+  temporary directory (``--compile-only`` prints just that);
 - cost per step of the compiled loop flat within 2x from n = 1e4 to 1e6 history samples:
   the marginal CPU cost per step over steps [n, 2n) from runs of n and 2n steps.
 
@@ -29,6 +31,7 @@ numpy's BLAS matmul in ``earth_acceleration_split``) and with the straightforwar
 compares compiled and pure ``simulate()`` over the whole period (minutes).
 
     python benchmarks/bench_closed_loop.py [--short 5,20] [--flat 1e4,1e5,1e6] [--agree-s S]
+        [--compile-only]
 """
 
 from __future__ import annotations
@@ -162,6 +165,32 @@ FIRST_CALL = ("import time; start = time.perf_counter(); from auv_mujoco import 
               " simulate('hybrid', duration=0.01); print(time.perf_counter() - start)")
 
 
+# Each kernel the main job needs, compiled in turn in one fresh process with an empty
+# numba cache: the passive callback, then each engine's kernel of each dynamics family
+# (a tiny simulate() each; the first also imports the package and numba).
+COLD_KERNELS = (
+    ("import auv_mujoco + numba", "import numba; from auv_mujoco import simulate"),
+    ("MuJoCo passive callback", "from auv_mujoco.mujoco import capi; capi._compiled()"),
+    ("analytic planar kernel", "simulate('hybrid', duration=0.01)"),
+    ("analytic free kernel", "simulate('hybrid', duration=0.01, dof=6)"),
+    ("mujoco planar kernel", "simulate('hybrid', 'mujoco', duration=0.01)"),
+    ("mujoco free kernel", "simulate('hybrid', 'mujoco', duration=0.01, dof=6)"),
+)
+COLD_SCRIPT = ("import time\nfor label, code in {cases!r}:\n    start = time.perf_counter()\n"
+               "    exec(code)\n    print(f'{{time.perf_counter() - start:.3f}} {{label}}')")
+
+
+def kernel_compile_seconds() -> list[tuple[str, float]]:
+    """(label, seconds) of each of :data:`COLD_KERNELS` in one fresh process with
+    ``NUMBA_CACHE_DIR`` a fresh temporary directory (a fresh machine's first run)."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run([sys.executable, "-c", COLD_SCRIPT.format(cases=COLD_KERNELS)],
+                             env=env, check=True, capture_output=True, text=True).stdout
+    return [(label, float(seconds)) for seconds, label in
+            (line.split(" ", 1) for line in out.splitlines())]
+
+
 def first_call_seconds() -> tuple[float, float]:
     """Import + first simulate() in a fresh process: (empty numba cache, warm cache)."""
     with tempfile.TemporaryDirectory() as cache:
@@ -178,13 +207,23 @@ def main() -> None:
     parser.add_argument("--flat", default="1e4,1e5,1e6", help="history lengths for flatness")
     parser.add_argument("--agree-s", type=float, default=0.0,
                         help="also compare compiled and pure simulate() over this many s")
+    parser.add_argument("--compile-only", action="store_true",
+                        help="print only the cold compile time of each kernel")
     args = parser.parse_args()
+    if args.compile_only:
+        for label, seconds in kernel_compile_seconds():
+            print(f"{label:28s} {seconds:6.1f} s")
+        return
     s1, s2 = (float(v) for v in args.short.split(","))
     n1, n2, n_period = round(s1 / DT), round(s2 / DT), round(PERIOD_S / DT)
     print(f"load average at start: {os.getloadavg()}")
     cold, warm = first_call_seconds()
     print(f"import + first simulate() in a fresh process: {cold:.1f} s with an empty numba"
           f" cache (compiles the kernels), {warm:.2f} s with the cache")
+    cells = kernel_compile_seconds()
+    print("cold numba cache, each kernel compiled in turn in one fresh process: "
+          + ", ".join(f"{label} {seconds:.1f} s" for label, seconds in cells)
+          + f"; total {sum(seconds for _, seconds in cells):.1f} s")
     simulate("hybrid", duration=0.01)  # compile / load the kernels outside the timings
     print(f"{'controller':10s} {'compiled s':>10s} {'(loop s)':>9s} {'(CPU s)':>8s}"
           f" {'direct s':>9s} {'ratio':>6s} {'FastGL-pure s':>13s} {'ratio':>6s}"

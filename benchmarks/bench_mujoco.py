@@ -30,8 +30,12 @@ run mean anything):
   the vehicle free in six degrees of freedom (``models/scene6.xml``, ``dof=6``; the
   free-family kernel of ``auv_mujoco/compiled/mujoco_loop.py``, attitude regulator
   included).
+* ``628 s hybrid, analytic``: the paper's whole period (628,000 steps at 1 ms, exact
+  full-memory GL) through ``simulate("hybrid")`` on the analytic engine, as a fraction
+  of the time of 628,000 ``raw mj_step`` of the planar model at this run's rate
+  (``--no-period`` leaves it out).
 
-    python benchmarks/bench_mujoco.py [--steps 20000] [--repeat 3]
+    python benchmarks/bench_mujoco.py [--steps 20000] [--repeat 3] [--no-period]
 """
 
 from __future__ import annotations
@@ -99,10 +103,21 @@ def closed_loop(steps: int, compiled: bool, dof: int = 3) -> float:
     return result.metadata["wall_s"] / steps
 
 
+PERIOD_STEPS = 628_000
+
+
+def period_run(_steps: int) -> float:
+    """Seconds per step of the whole simulate("hybrid") over 628 s (analytic engine)."""
+    start = time.perf_counter()
+    simulate("hybrid", duration=PERIOD_STEPS * DT, dt=DT)
+    return (time.perf_counter() - start) / PERIOD_STEPS
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20000, help="steps per timed loop")
     p.add_argument("--repeat", type=int, default=3, help="interleaved rounds (best kept)")
+    p.add_argument("--no-period", action="store_true", help="leave the 628 s run out")
     args = p.parse_args()
     rows = {"raw mj_step": raw_loop,
             "mj_step nstep in C": lambda n: c_loop(n, False),
@@ -114,6 +129,8 @@ def main() -> None:
             "simulate(hybrid, pure)": lambda n: closed_loop(n, False),
             "raw mj_step, 6-DOF": lambda n: raw_loop(n, "free"),
             "simulate(hybrid, compiled), 6-DOF": lambda n: closed_loop(n, True, 6)}
+    if not args.no_period:
+        rows["628 s hybrid, analytic"] = period_run
     engine_loop(100, "compiled")  # compile the callback outside the timings
     closed_loop(100, True)  # load (or compile) the cached loop kernels outside the timings
     closed_loop(100, True, 6)
@@ -135,6 +152,11 @@ def main() -> None:
     ratio6 = best["raw mj_step, 6-DOF"] / best["simulate(hybrid, compiled), 6-DOF"]
     print(f"6-DOF compiled closed loop / raw mj_step of the 6-DOF model = {ratio6:.3f} "
           f"(target >= 0.7: {'met' if ratio6 >= 0.7 else 'NOT met'})")
+    if not args.no_period:
+        wall, raw = (best[name] * PERIOD_STEPS for name in ("628 s hybrid, analytic",
+                                                             "raw mj_step"))
+        print(f"628 s hybrid on the analytic engine: {wall:.3f} s = {wall / raw:.3f} of "
+              f"{PERIOD_STEPS} raw mj_step of the planar model ({raw:.2f} s)")
 
 
 if __name__ == "__main__":

@@ -160,3 +160,50 @@ def test_a_runs_timing_leaves_the_kernel_warm_up_out(monkeypatch):
     loop.run_loop(ctrl, make_engine("analytic", params, scenario.dt), scenario,
                   np.zeros((scenario.n_steps, 3)), ready=lambda: events.append(len(calls)))
     assert events == [1]  # ready() after the warm-up call, before any step
+
+
+def test_pending_pair_is_pending_row_bit_for_bit():
+    """The fused head sum of both rows reproduces each row's own sum exactly (compiled
+    and interpreted), for every head length and position of the chains' remainder."""
+    from auv_mujoco.laws.gl import pending_pair, pending_row
+
+    rng = np.random.default_rng(4)
+    xs, acc = rng.normal(size=(2, 600)), rng.normal(size=(2, 1800))
+    for head in (1, 2, 3, 4, 5, 7, 256):
+        w = rng.normal(size=head + 1)
+        for n in (0, 1, 2, 3, 4, 5, 6, 9, 255, 256, 257, 599):
+            rows = (pending_row(xs, acc, w, head, n, 0), pending_row(xs, acc, w, head, n, 1))
+            assert pending_pair(xs, acc, w, head, n) == rows
+            assert pending_pair.py_func(xs, acc, w, head, n) == rows
+
+
+class _CountingKernel:
+    """A kernel's stand-in counting the calls that go through numba's dispatcher."""
+
+    def __init__(self, kernel, overloads: bool):
+        self.kernel, self.calls = kernel, 0
+        self.typeof_pyval = kernel.typeof_pyval
+        if overloads:
+            self.get_overload = kernel.get_overload
+
+    def __call__(self, *args):
+        self.calls += 1
+        return self.kernel(*args)
+
+
+def test_a_run_types_its_kernel_arguments_once(monkeypatch):
+    """Only the warm-up call goes through numba's dispatcher; every GL block after it
+    calls the compiled overload directly, with the same numbers as dispatching each
+    block (and a kernel without overloads is dispatched every block)."""
+    from auv_mujoco.compiled import analytic_loop as loop
+
+    runs = {}
+    for overloads in (True, False):
+        counting = _CountingKernel(loop.run_planar_steps, overloads)
+        monkeypatch.setattr(loop, "run_planar_steps", counting)
+        runs[overloads] = simulate("hybrid", duration=1.0, seed=2), counting.calls
+        monkeypatch.undo()
+    (fast, once), (slow, every) = runs[True], runs[False]
+    assert once == 1 and every == 1 + 4  # warm-up, then blocks of 256 over 1001 steps
+    for field in ("eta", "nu", "tau"):
+        assert np.array_equal(getattr(fast, field), getattr(slow, field))

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auv_mujoco.compiled.blocks import LawState, drive, raise_failed_check, records
+from auv_mujoco.compiled.blocks import LawState, bind, drive, raise_failed_check, records
 from auv_mujoco.laws import control, free, options, planar
 from auv_mujoco.laws.jit import kernel
 from auv_mujoco.scenario import Scenario
@@ -89,8 +89,10 @@ def _planar(engine, scenario, E, law, ready):
     x = np.concatenate([np.asarray(scenario.eta0, float), np.asarray(scenario.nu0, float)])
     memory, *laws = law.laws()
 
+    steps = bind(run_planar_steps, t, E, eta, nu, tau, x, memory, plant, *laws)
+
     def run_block(n, stop):
-        status, bad = run_planar_steps(n, stop, t, E, eta, nu, tau, x, memory, plant, *laws)
+        status, bad = steps(n, stop)
         if status != options.OK:
             raise_failed_check(status, bad, scenario, t, eta, nu, tau, engine.vehicle)
 
@@ -112,9 +114,10 @@ def _free(engine, scenario, E, law, ready, current):
     x, plant = engine.plant.x, engine.plant.record
     memory, *laws = law.laws()
 
+    steps = bind(run_free_steps, t, E, C, eta, nu, tau, x, s, xp, f, memory, plant, *laws)
+
     def run_block(n, stop):
-        status, bad = run_free_steps(n, stop, t, E, C, eta, nu, tau, x, s, xp, f, memory,
-                                     plant, *laws)
+        status, bad = steps(n, stop)
         if status != options.OK:
             raise_failed_check(status, bad, scenario, t, eta[:, slots], nu[:, slots],
                                tau[:, slots], engine.vehicle)

@@ -21,7 +21,7 @@ from auv_mujoco.laws.records import gl_arrays, limits, new_memory
 from auv_mujoco.laws.records import vehicle as vehicle_record
 from auv_mujoco.scenario import Scenario
 
-__all__ = ["LawState", "drive", "raise_failed_check", "records", "run_blocks"]
+__all__ = ["LawState", "bind", "drive", "raise_failed_check", "records", "run_blocks"]
 
 
 class LawState:
@@ -56,6 +56,40 @@ def _operators(ctrl, total: int) -> list[FastGL]:
 def records(n_steps: int, width: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The recorded eta, nu and tau rows of a run (``width`` values each)."""
     return tuple(np.empty((n_steps + 1, width)) for _ in range(3))
+
+
+def bind(kernel, *args):
+    """``call(n0, n1)`` = ``kernel(n0, n1, *args)``, dispatched once.
+
+    A run calls its kernel once per GL block with the same ``args`` (records, arrays):
+    numba would type them again at every call (tens of microseconds for the named
+    records). The first call goes through numba's dispatcher (which compiles or loads
+    the kernel for exactly these types); later calls go straight to the compiled
+    overload of those types (``Dispatcher.get_overload``). Without numba, or if the
+    overload cannot be found, every call goes through ``kernel`` itself.
+    """
+    entry = []
+
+    def call(n0, n1):
+        if entry:
+            return entry[0](n0, n1, *args)
+        result = kernel(n0, n1, *args)
+        entry.append(_overload(kernel, (n0, n1, *args)) or kernel)
+        return result
+
+    return call
+
+
+def _overload(kernel, values):
+    """The compiled entry point of ``kernel`` for the types of ``values``, or None."""
+    typeof = getattr(kernel, "typeof_pyval", None)
+    overload = getattr(kernel, "get_overload", None)
+    if typeof is None or overload is None:  # plain Python (no numba, NUMBA_DISABLE_JIT)
+        return None
+    try:
+        return overload(tuple(typeof(v) for v in values))
+    except (KeyError, TypeError, ValueError):
+        return None
 
 
 def raise_failed_check(status, n, scenario, t, eta, nu, tau, vehicle):

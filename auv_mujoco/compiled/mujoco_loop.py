@@ -43,7 +43,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from auv_mujoco.compiled.blocks import LawState, drive, raise_failed_check, records
+from auv_mujoco.compiled.blocks import LawState, bind, drive, raise_failed_check, records
 from auv_mujoco.laws import control, free, options, planar
 from auv_mujoco.laws.hydro import DISTURBANCE, FREE_CURRENT, FREE_DISTURBANCE
 from auv_mujoco.laws.jit import kernel
@@ -172,11 +172,12 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
     clock = np.array([data.time, data.time, model.opt.timestep])
     mj = MujocoArrays(data.qpos, data.qvel, data.ctrl, plant_engine.forces.coefficients,
                       model.opt.wind, data.warning.number, clock)
-    step = FAMILIES[plant_engine.vehicle.family](plant_engine, n_steps, eta0, current)
+    step = FAMILIES[plant_engine.vehicle.family](plant_engine, n_steps, eta0, current,
+                                                 (t, E), (eta, nu, tau), law, mj)
     rows = (t, eta, nu, tau)
 
     def run_block(n, stop):
-        status, bad = step(n, stop, t, E, eta, nu, tau, law, mj)
+        status, bad = step(n, stop)
         finish_block(plant_engine, clock, status, bad, scenario, rows,
                      min(stop, n_steps) > n)
 
@@ -184,8 +185,10 @@ def run_loop(ctrl, plant_engine, scenario: Scenario, E: np.ndarray, ready=None,
     return t, eta, nu, tau
 
 
-def _planar(engine, n_steps, eta0, current):
-    """The planar kernel's call, bound to ``engine`` (its addresses and scratch)."""
+def _planar(engine, n_steps, eta0, current, inputs, rows, law, mj):
+    """The planar kernel's call ``step(n0, n1)``, bound to ``engine`` (its addresses
+    and scratch), the run's ``inputs`` (t, E), recorded ``rows`` (eta, nu, tau), law
+    and MuJoCo arrays."""
     ids = engine.ids
     in_current = engine.forces.vehicle == capi.PLANAR_CURRENT
     io = PlanarIO(library.mj_step_address(), capi.address(engine.model),
@@ -194,16 +197,12 @@ def _planar(engine, n_steps, eta0, current):
                   FREE_DISTURBANCE.start if in_current else DISTURBANCE.start,
                   FREE_CURRENT.start if in_current else -1, int(current is not None))
     C = (np.zeros((1, 2)) if current is None else np.ascontiguousarray(current, dtype=float))
-    x = np.empty(6)
-
-    def step(n, stop, t, E, eta, nu, tau, law, mj):
-        return run_planar_steps(n, stop, t, E, C, eta, nu, tau, x, *law.laws(), io, mj)
-
-    return step
+    t, E = inputs
+    return bind(run_planar_steps, t, E, C, *rows, np.empty(6), *law.laws(), io, mj)
 
 
-def _free(engine, n_steps, eta0, current):
-    """The free kernel's call, bound to ``engine``."""
+def _free(engine, n_steps, eta0, current, inputs, rows, law, mj):
+    """The free kernel's call ``step(n0, n1)``, bound as :func:`_planar`'s."""
     ids = engine.ids
     io = FreeIO(library.mj_step_address(), capi.address(engine.model),
                 capi.address(engine.data), ids.qpos, ids.dof, *map(int, ids.actuators),
@@ -212,11 +211,8 @@ def _free(engine, n_steps, eta0, current):
          else np.ascontiguousarray(current, dtype=float))
     s, xp = np.zeros(12), np.empty(6)
     s[5] = eta0[5]  # the initial heading
-
-    def step(n, stop, t, E, eta, nu, tau, law, mj):
-        return run_free_steps(n, stop, t, E, C, eta, nu, tau, s, xp, *law.laws(), io, mj)
-
-    return step
+    t, E = inputs
+    return bind(run_free_steps, t, E, C, *rows, s, xp, *law.laws(), io, mj)
 
 
 FAMILIES = {"planar": _planar, "free": _free}  # the kernel of each dynamics family

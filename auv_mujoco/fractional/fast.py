@@ -178,7 +178,7 @@ class FastGL:
         c, k, L = self._n, 0, self.block
         while L <= c and c % L == 0 and (self.window is None or L < self.window):
             if k == len(self._levels):
-                self._levels.append(_Level(L, self.partitions))
+                self._levels.append(_Level(L, self.partitions, self.dim))
             y = self._levels[k].update(self._x[:, c - L : c], self._partition)
             self._acc[:, c + 1 : c + 2 * L] += y[:, : 2 * L - 1]
             k, L = k + 1, L * (self.partitions + 1)
@@ -200,22 +200,36 @@ class FastGL:
 
 
 class _Level:
-    """Blocks of length L against K uniform partitions of lags L+1 .. (K+1) L."""
+    """Blocks of length L against K uniform partitions of lags L+1 .. (K+1) L.
 
-    def __init__(self, L: int, partitions: int):
+    The last K block spectra live in a ring of preallocated rows and every product is
+    written into preallocated arrays (the same numpy operations, in the same order, as
+    ``X_0 S_0 + X_1 S_1 + ...`` newest first: no allocation per update)."""
+
+    def __init__(self, L: int, partitions: int, dim: int):
         self.L = L
         self.partitions = partitions
-        self.spectra: list[np.ndarray] = []  # partition q's weight spectrum, as needed
-        self.blocks: list[np.ndarray] = []  # spectra of the last K blocks, newest first
+        self.known = 0  # partitions whose weight spectrum is in ``spectra``, as needed
+        self.spectra = np.empty((partitions, L + 1), dtype=complex)
+        self.count = 0  # blocks seen; block i's spectrum is in ring row i mod K
+        self.blocks = np.empty((partitions, dim, L + 1), dtype=complex)
+        self.total = np.empty((dim, L + 1), dtype=complex)
+        self.term = np.empty((dim, L + 1), dtype=complex)
+        self.out = np.empty((dim, 2 * L))
 
     def update(self, block: np.ndarray, partition) -> np.ndarray:
-        """A block finished: the part of outputs c+1 .. c+2L-1 due to the last K blocks."""
-        L = self.L
-        self.blocks.insert(0, np.fft.rfft(block, 2 * L))
-        del self.blocks[self.partitions :]
-        while len(self.spectra) < len(self.blocks):
-            self.spectra.append(partition(L, len(self.spectra)))
-        total = self.blocks[0] * self.spectra[0]
-        for X, S in zip(self.blocks[1:], self.spectra[1:], strict=True):
-            total += X * S
-        return np.fft.irfft(total, 2 * L)
+        """A block finished: the part of outputs c+1 .. c+2L-1 due to the last K blocks
+        (a view of a buffer reused by the next update)."""
+        L, K = self.L, self.partitions
+        newest = self.count % K
+        self.count += 1
+        np.fft.rfft(block, 2 * L, out=self.blocks[newest])
+        used = min(self.count, K)
+        while self.known < used:
+            self.spectra[self.known] = partition(L, self.known)
+            self.known += 1
+        np.multiply(self.blocks[newest], self.spectra[0], out=self.total)
+        for q in range(1, used):
+            np.multiply(self.blocks[(newest - q) % K], self.spectra[q], out=self.term)
+            self.total += self.term
+        return np.fft.irfft(self.total, 2 * L, out=self.out)
