@@ -202,34 +202,37 @@ class FastGL:
 class _Level:
     """Blocks of length L against K uniform partitions of lags L+1 .. (K+1) L.
 
-    The last K block spectra live in a ring of preallocated rows and every product is
-    written into preallocated arrays (the same numpy operations, in the same order, as
-    ``X_0 S_0 + X_1 S_1 + ...`` newest first: no allocation per update)."""
+    The last K block spectra, newest first, are one contiguous slice of a doubled ring
+    (each spectrum is stored at ring rows i and i + K, i counting down), so an update is
+    one multiplication of those spectra by the partitions' and one sum over partitions:
+    the same products ``X_q S_q`` and the same sum ``(X_0 S_0 + X_1 S_1) + ...``, newest
+    first, as one product and one addition per partition, into preallocated arrays.
+    """
 
     def __init__(self, L: int, partitions: int, dim: int):
         self.L = L
         self.partitions = partitions
         self.known = 0  # partitions whose weight spectrum is in ``spectra``, as needed
-        self.spectra = np.empty((partitions, L + 1), dtype=complex)
-        self.count = 0  # blocks seen; block i's spectrum is in ring row i mod K
-        self.blocks = np.empty((partitions, dim, L + 1), dtype=complex)
+        self.spectra = np.empty((partitions, 1, L + 1), dtype=complex)
+        self.count = 0  # blocks seen
+        self.ring = np.empty((2 * partitions, dim, L + 1), dtype=complex)
+        self.products = np.empty((partitions, dim, L + 1), dtype=complex)
         self.total = np.empty((dim, L + 1), dtype=complex)
-        self.term = np.empty((dim, L + 1), dtype=complex)
         self.out = np.empty((dim, 2 * L))
 
     def update(self, block: np.ndarray, partition) -> np.ndarray:
         """A block finished: the part of outputs c+1 .. c+2L-1 due to the last K blocks
         (a view of a buffer reused by the next update)."""
         L, K = self.L, self.partitions
-        newest = self.count % K
+        newest = K - 1 - self.count % K
         self.count += 1
-        np.fft.rfft(block, 2 * L, out=self.blocks[newest])
+        np.fft.rfft(block, 2 * L, out=self.ring[newest])
+        self.ring[newest + K] = self.ring[newest]
         used = min(self.count, K)
         while self.known < used:
-            self.spectra[self.known] = partition(L, self.known)
+            self.spectra[self.known, 0] = partition(L, self.known)
             self.known += 1
-        np.multiply(self.blocks[newest], self.spectra[0], out=self.total)
-        for q in range(1, used):
-            np.multiply(self.blocks[(newest - q) % K], self.spectra[q], out=self.term)
-            self.total += self.term
+        products = self.products[:used]
+        np.multiply(self.ring[newest : newest + used], self.spectra[:used], out=products)
+        np.add.reduce(products, axis=0, out=self.total)
         return np.fft.irfft(self.total, 2 * L, out=self.out)
