@@ -35,6 +35,10 @@ run mean anything):
   of the time of 628,000 ``raw mj_step`` of the planar model at this run's rate
   (``--no-period`` leaves it out).
 
+``--cpu`` times this process's CPU time (``time.process_time``) instead of wall time, and
+the closed loops by their marginal cost (runs of N and 2N steps): on a machine shared
+with other work, wall times swing by tens of percent between rounds, CPU times far less.
+
     python benchmarks/bench_mujoco.py [--steps 20000] [--repeat 3] [--no-period]
 """
 
@@ -53,6 +57,7 @@ from auv_mujoco.engines import MujocoEngine, make_engine
 from auv_mujoco.noise import disturbance_sequence
 
 DT = 1e-3
+CLOCK = time.perf_counter  # time.process_time with --cpu
 
 
 def raw_loop(steps: int, vehicle: str = "planar") -> float:
@@ -60,10 +65,10 @@ def raw_loop(steps: int, vehicle: str = "planar") -> float:
     engine = make_engine("mujoco", AUVParams(), DT, vehicle=vehicle)
     model, data = engine.model, engine.data
     data.ctrl[:3] = (10.0, 5.0, 1.0)
-    start = time.perf_counter()
+    start = CLOCK()
     for _ in range(steps):
         mujoco.mj_step(model, data)
-    return (time.perf_counter() - start) / steps
+    return (CLOCK() - start) / steps
 
 
 def c_loop(steps: int, callback: bool) -> float:
@@ -72,9 +77,9 @@ def c_loop(steps: int, callback: bool) -> float:
     engine.reset(np.zeros(3), np.zeros(3))
     engine.data.ctrl[:] = (10.0, 5.0, 1.0)
     with engine.forces.installed() if callback else contextlib.nullcontext():
-        start = time.perf_counter()
+        start = CLOCK()
         mujoco.mj_step(engine.model, engine.data, nstep=steps)
-        return (time.perf_counter() - start) / steps
+        return (CLOCK() - start) / steps
 
 
 def engine_loop(steps: int, passive: str, session: bool = True) -> float:
@@ -87,20 +92,29 @@ def engine_loop(steps: int, passive: str, session: bool = True) -> float:
     E = disturbance_sequence(steps, 0.1, 0)
     engine.reset(np.zeros(3), np.zeros(3))
     with engine.session() if session else contextlib.nullcontext():
-        start = time.perf_counter()
+        start = CLOCK()
         for n in range(steps):
             engine.state()
             engine.step(tau[n], E[n])
-        return (time.perf_counter() - start) / steps
+        return (CLOCK() - start) / steps
 
 
 def closed_loop(steps: int, compiled: bool, dof: int = 3) -> float:
-    """Seconds per step of simulate("hybrid", "mujoco") (its own loop timer, wall_s)."""
+    """Seconds per step of simulate("hybrid", "mujoco"): its own loop timer (wall_s), or
+    with ``--cpu`` the marginal CPU time per step of runs of ``steps`` and 2 ``steps``
+    (what a run costs beyond its setup)."""
     if not compiled:
         steps = max(steps // 4, 1000)  # the pure-Python law is slow: a shorter run
-    result = simulate("hybrid", "mujoco", duration=steps * DT, dt=DT, compiled=compiled,
-                      dof=dof)
-    return result.metadata["wall_s"] / steps
+
+    def run(n: int) -> float:
+        start = CLOCK()
+        result = simulate("hybrid", "mujoco", duration=n * DT, dt=DT, compiled=compiled,
+                          dof=dof)
+        return CLOCK() - start if CLOCK is time.process_time else result.metadata["wall_s"]
+
+    if CLOCK is time.process_time:
+        return (run(2 * steps) - run(steps)) / steps
+    return run(steps) / steps
 
 
 PERIOD_STEPS = 628_000
@@ -108,9 +122,9 @@ PERIOD_STEPS = 628_000
 
 def period_run(_steps: int) -> float:
     """Seconds per step of the whole simulate("hybrid") over 628 s (analytic engine)."""
-    start = time.perf_counter()
+    start = CLOCK()
     simulate("hybrid", duration=PERIOD_STEPS * DT, dt=DT)
-    return (time.perf_counter() - start) / PERIOD_STEPS
+    return (CLOCK() - start) / PERIOD_STEPS
 
 
 def main() -> None:
@@ -118,7 +132,13 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=20000, help="steps per timed loop")
     p.add_argument("--repeat", type=int, default=3, help="interleaved rounds (best kept)")
     p.add_argument("--no-period", action="store_true", help="leave the 628 s run out")
+    p.add_argument("--cpu", action="store_true",
+                   help="time this process's CPU time instead of wall time (a shared "
+                        "machine: other processes then count less)")
     args = p.parse_args()
+    if args.cpu:
+        global CLOCK
+        CLOCK = time.process_time
     rows = {"raw mj_step": raw_loop,
             "mj_step nstep in C": lambda n: c_loop(n, False),
             "mj_step nstep in C + callback": lambda n: c_loop(n, True),
@@ -140,7 +160,8 @@ def main() -> None:
             best[name] = min(best[name], run(args.steps))
     base = 1.0 / best["raw mj_step"]
     print(f"MuJoCo {mujoco.__version__}, RK4, dt={DT:g} s, {args.steps} steps per loop, "
-          f"best of {args.repeat}; cores {os.cpu_count()}, load {os.getloadavg()[0]:.2f}")
+          f"best of {args.repeat}, {'CPU' if args.cpu else 'wall'} time; cores "
+          f"{os.cpu_count()}, load {os.getloadavg()[0]:.2f}")
     print(f"{'loop':34s} {'steps/s':>10s} {'us/step':>8s} {'ratio':>6s}")
     for name, seconds in best.items():
         rate = 1.0 / seconds
