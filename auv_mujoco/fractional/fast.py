@@ -199,14 +199,20 @@ class FastGL:
         self._x, self._acc = x, acc
 
 
+SMALL_LEVEL = 2048  # levels up to this block length update in one product and one sum
+
+
 class _Level:
     """Blocks of length L against K uniform partitions of lags L+1 .. (K+1) L.
 
-    The last K block spectra, newest first, are one contiguous slice of a doubled ring
-    (each spectrum is stored at ring rows i and i + K, i counting down), so an update is
-    one multiplication of those spectra by the partitions' and one sum over partitions:
-    the same products ``X_q S_q`` and the same sum ``(X_0 S_0 + X_1 S_1) + ...``, newest
-    first, as one product and one addition per partition, into preallocated arrays.
+    The last K block spectra live in a ring (block i in row ``K - 1 - i mod K``, so that
+    newest first is ascending rows). An update sums ``X_0 S_0 + X_1 S_1 + ...`` newest
+    first, in that order. A small level
+    (``L <= SMALL_LEVEL``, where numpy's per-call cost dominates) doubles its ring (each
+    spectrum also in row i + K), so that the K spectra are one contiguous slice: one
+    product by the partitions' spectra and one sum over partitions (``add.reduce``, the
+    same sequential sum) into preallocated arrays. A large level takes one partition at
+    a time into temporary arrays, keeping no more than its K spectra between updates.
     """
 
     def __init__(self, L: int, partitions: int, dim: int):
@@ -215,24 +221,32 @@ class _Level:
         self.known = 0  # partitions whose weight spectrum is in ``spectra``, as needed
         self.spectra = np.empty((partitions, 1, L + 1), dtype=complex)
         self.count = 0  # blocks seen
-        self.ring = np.empty((2 * partitions, dim, L + 1), dtype=complex)
-        self.products = np.empty((partitions, dim, L + 1), dtype=complex)
-        self.total = np.empty((dim, L + 1), dtype=complex)
-        self.out = np.empty((dim, 2 * L))
+        self.small = L <= SMALL_LEVEL
+        self.ring = np.empty((2 * partitions if self.small else partitions, dim, L + 1),
+                             dtype=complex)
+        if self.small:
+            self.products = np.empty((partitions, dim, L + 1), dtype=complex)
+            self.total = np.empty((dim, L + 1), dtype=complex)
+            self.out = np.empty((dim, 2 * L))
 
     def update(self, block: np.ndarray, partition) -> np.ndarray:
         """A block finished: the part of outputs c+1 .. c+2L-1 due to the last K blocks
-        (a view of a buffer reused by the next update)."""
-        L, K = self.L, self.partitions
+        (on a small level, a buffer reused by the next update)."""
+        L, K, ring = self.L, self.partitions, self.ring
         newest = K - 1 - self.count % K
         self.count += 1
-        np.fft.rfft(block, 2 * L, out=self.ring[newest])
-        self.ring[newest + K] = self.ring[newest]
+        np.fft.rfft(block, 2 * L, out=ring[newest])
         used = min(self.count, K)
         while self.known < used:
             self.spectra[self.known, 0] = partition(L, self.known)
             self.known += 1
+        if not self.small:
+            total = ring[newest] * self.spectra[0]
+            for q in range(1, used):
+                total += ring[(newest + q) % K] * self.spectra[q]
+            return np.fft.irfft(total, 2 * L)
+        ring[newest + K] = ring[newest]
         products = self.products[:used]
-        np.multiply(self.ring[newest : newest + used], self.spectra[:used], out=products)
+        np.multiply(ring[newest : newest + used], self.spectra[:used], out=products)
         np.add.reduce(products, axis=0, out=self.total)
         return np.fft.irfft(self.total, 2 * L, out=self.out)
