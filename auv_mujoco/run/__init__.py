@@ -11,6 +11,7 @@ is left half-written, and no worker process outlives the job).
 
 from __future__ import annotations
 
+import importlib
 import sys
 
 from auv_mujoco.errors import AUVError, ConfigError
@@ -21,15 +22,20 @@ from auv_mujoco.streams import guarded_command
 __all__ = ["build_parser", "main"]
 
 
-def __getattr__(name: str):
-    """``build_parser``, imported when asked for: a simulation worker imports this
-    package for :mod:`.execute` only, and the command line's modules would bring in
-    matplotlib and the renderer (about a CPU-second in each worker)."""
-    if name == "build_parser":
-        from auv_mujoco.run.cli import build_parser
+_LAZY = {"build_parser": "auv_mujoco.run.cli", "prepare": "auv_mujoco.run.job",
+         "run_job": "auv_mujoco.run.job", "config_error_line": "auv_mujoco.run.job"}
 
-        return build_parser
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+def __getattr__(name: str):
+    """The command line's and the job's functions, imported when first asked for: a
+    simulation worker imports this package for :mod:`.execute` only, and those modules
+    would bring in matplotlib and the renderer (about a CPU-second in each worker).
+    Once imported they are this module's attributes (and can be replaced like any)."""
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
 
 
 @guarded_command
@@ -52,9 +58,7 @@ def _failed(exc: BaseException, watch: InterruptWatch) -> int:
         return _interrupted(watch)
     first = exc.first if isinstance(exc, RunsFailed) else exc
     if isinstance(first, ConfigError):
-        from auv_mujoco.run.job import config_error_line
-
-        line = config_error_line(first)
+        line = sys.modules[__name__].config_error_line(first)
         if isinstance(exc, RunsFailed):
             line = f"error: {exc}"
         print(line, file=sys.stderr)
@@ -64,19 +68,15 @@ def _failed(exc: BaseException, watch: InterruptWatch) -> int:
 
 
 def _main(argv, watch: InterruptWatch) -> int:
-    from auv_mujoco.run.cli import build_parser
-    from auv_mujoco.run.job import prepare, run_job
-
+    this = sys.modules[__name__]  # the lazy attributes above, as replaced if they were
     try:
-        args = build_parser().parse_args(argv)
+        args = this.build_parser().parse_args(argv)
     except SystemExit as exc:  # --help (0) or a bad option (2, one line already printed)
         return int(exc.code or 0)
     try:
-        job = prepare(args)
+        job = this.prepare(args)
     except ConfigError as exc:
-        from auv_mujoco.run.job import config_error_line
-
-        print(config_error_line(exc), file=sys.stderr)
+        print(this.config_error_line(exc), file=sys.stderr)
         return 2
     except AUVError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -84,7 +84,7 @@ def _main(argv, watch: InterruptWatch) -> int:
     except KeyboardInterrupt:
         return _interrupted(watch)
     try:
-        run_job(job)
+        this.run_job(job)
     except (AUVError, OSError) as exc:
         return _failed(exc, watch)
     except KeyboardInterrupt:
