@@ -40,7 +40,7 @@ from auv_mujoco.errors import ConfigError
 from auv_mujoco.validation import check_int
 
 __all__ = ["MAX_WORKERS", "PARENT_POLL_S", "InterruptWatch", "WorkerPool", "check_workers",
-           "process_pool", "remove_on_exit", "stop_pool"]
+           "discard_partial", "process_pool", "remove_on_exit", "stop_pool"]
 
 PARENT_POLL_S = 0.2  # how often a worker checks that its parent is alive [s]
 # The most worker processes one pool may have: each is a whole interpreter (about 150 MB
@@ -69,10 +69,23 @@ def _end_worker(status: int) -> None:
     """Remove this worker's partial files and leave at once (no further task runs)."""
     if not _exiting.acquire(blocking=False):
         return
-    for path in [*io.partial_files(), *_extra_paths]:
-        with contextlib.suppress(OSError):
-            io.discard(path)  # a file, or a folder being written whole
+    discard_partial([*io.partial_files(), *_extra_paths])
     os._exit(status)
+
+
+def discard_partial(paths, tries: int = 50, pause: float = 0.002) -> None:
+    """Remove each of ``paths`` (a file, or a folder being written whole), again while it
+    is still there: when the parent has died, this runs in the watcher thread while the
+    worker's own thread may still be writing a file into the folder (``rmtree`` then
+    fails on the folder that file has just made non-empty, and one try would leave the
+    folder behind); once the folder is gone, the writer's next file cannot be opened."""
+    for path in paths:
+        for _ in range(tries):
+            with contextlib.suppress(OSError):
+                io.discard(path)
+            if not os.path.lexists(path):
+                break
+            time.sleep(pause)
 
 
 def _on_signal(signum, frame) -> None:
