@@ -68,8 +68,11 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
     if isinstance(controller, RunConfig):
         if actuators != "ideal" or thruster_faults is not None:
             options = {**options, "actuators": actuators, "thruster_faults": thruster_faults}
-        if sensors is not None:
-            options = {**options, "sensors": sensors}
+        if sensors is not None:  # not a RunConfig field: with_options cannot add them
+            raise ConfigError("sensors", "given with a RunConfig",
+                              "None with a RunConfig (sensors are not part of one: run "
+                              "simulate(config.controller, config.engine, "
+                              "**config.simulate_kwargs(), sensors=...))")
         return _simulate_config(controller, engine, compiled, duration, dt, seed, noise_std,
                                 params, gains, options)
     actuators = check_actuators(actuators)

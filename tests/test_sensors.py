@@ -5,7 +5,7 @@ record, the hash, and every refused input."""
 import numpy as np
 import pytest
 
-from auv_mujoco import Result, simulate
+from auv_mujoco import Result, RunConfig, simulate
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.sensing import Sensing, check_sensors
 from auv_mujoco.vehicles import VEHICLES
@@ -179,3 +179,16 @@ def test_bad_sensor_input_is_one_line_naming_the_field(sensors, vehicle, message
 def test_bad_sensor_input_is_refused_before_the_run():
     with pytest.raises(ConfigError, match=r"sensors\.attitude="):
         simulate("pd", duration=1e4, sensors={"attitude": {"std": 0.1}})  # refused at once
+
+
+def test_sensors_beside_a_run_config_name_the_way_that_works():
+    config = RunConfig.from_options("pd", duration=0.05)
+    with pytest.raises(ConfigError) as info:
+        simulate(config, sensors={"position": {"std": 0.1, "rate": 100.0}})
+    assert str(info.value) == (
+        "sensors='given with a RunConfig' is invalid: expected None with a RunConfig "
+        "(sensors are not part of one: run simulate(config.controller, config.engine, "
+        "**config.simulate_kwargs(), sensors=...))")
+    run = simulate(config.controller, config.engine, **config.simulate_kwargs(),
+                   sensors={"position": {"std": 0.1, "rate": 100.0}})
+    assert run.measured.shape == (51, 2)
