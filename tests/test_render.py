@@ -94,6 +94,14 @@ def test_interrupted_render_leaves_no_file(renderer, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_render_workers_do_not_import_the_encoders_modules(renderer, tmp_path):
+    # A render process only renders: mediapy (and the matplotlib it imports) is the
+    # encoding side's, in the main process; importing it cost every worker's start-up.
+    renderer.write([synthetic(0.2)], tmp_path / "w.mp4")  # the worker has rendered
+    check = "sorted({'mediapy', 'matplotlib', 'imageio_ffmpeg'} & set(__import__('sys').modules))"
+    assert renderer._pool.submit(eval, check).result() == []
+
+
 def test_render_video_one_call(tmp_path):
     _backend_or_skip()
     path = render_video([synthetic(0.2)], tmp_path / "v" / "one.mp4", TINY)

@@ -4,12 +4,18 @@
 side-by-side video (e.g. FSMC | hybrid). :class:`VideoRenderer` keeps its render
 processes for several videos. The GL backend is ``MUJOCO_GL=egl``, else ``osmesa``
 (:func:`select_backend`); if neither works, a one-line :class:`RenderError` says so.
+
+The encoding side (:mod:`~auv_mujoco.render.video`, :mod:`~auv_mujoco.render.ffmpeg`:
+mediapy, which imports matplotlib) is imported on first use of its names, so a render
+worker process, which imports only :mod:`~auv_mujoco.render.worker`, starts without it.
 """
 
+from __future__ import annotations
+
+import importlib
+
 from auv_mujoco.render.backend import BACKENDS, select_backend
-from auv_mujoco.render.ffmpeg import ffmpeg_exe
 from auv_mujoco.render.settings import CAMERAS, RenderSettings, frame_times
-from auv_mujoco.render.video import VideoRenderer, make_tracks, render_video
 
 __all__ = [
     "BACKENDS",
@@ -22,3 +28,20 @@ __all__ = [
     "render_video",
     "select_backend",
 ]
+
+# Names imported on first use, and the module of each.
+_LAZY = {"VideoRenderer": "video", "make_tracks": "video", "render_video": "video",
+         "ffmpeg_exe": "ffmpeg"}
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
