@@ -102,6 +102,22 @@ def test_render_workers_do_not_import_the_encoders_modules(renderer, tmp_path):
     assert renderer._pool.submit(eval, check).result() == []
 
 
+def test_encoder_failure_is_one_line_and_leaves_no_ffmpeg(tmp_path):
+    from auv_mujoco.render.encoder import H264Writer
+
+    bad = tmp_path / "missing" / "v.mp4"  # ffmpeg cannot open it
+    frames = np.zeros((2, 16, 16, 3), np.uint8)
+    with pytest.raises(RenderError, match=r"ffmpeg failed .*v\.mp4") as info:
+        with H264Writer(bad, (16, 16), 10, crf=26, preset="veryfast") as writer:
+            proc = writer._proc
+            writer.write(frames)
+    assert "\n" not in str(info.value)
+    assert proc.poll() is not None  # ended and reaped
+    with pytest.raises(RenderError, match="16x16 RGB uint8"):
+        H264Writer(tmp_path / "v.mp4", (16, 16), 10, crf=26, preset="veryfast").write(
+            np.zeros((16, 8, 3), np.uint8))
+
+
 def test_render_video_one_call(tmp_path):
     _backend_or_skip()
     path = render_video([synthetic(0.2)], tmp_path / "v" / "one.mp4", TINY)

@@ -1,12 +1,12 @@
-"""Off-screen replay of results in the MuJoCo scene, into MP4 (mediapy + bundled ffmpeg).
+"""Off-screen replay of results in the MuJoCo scene, into MP4 (H.264, bundled ffmpeg).
 
 ``render_video([result], "videos/run.mp4")`` replays one run; two results give the
 side-by-side video (e.g. FSMC | hybrid). :class:`VideoRenderer` keeps its render
 processes for several videos. The GL backend is ``MUJOCO_GL=egl``, else ``osmesa``
 (:func:`select_backend`); if neither works, a one-line :class:`RenderError` says so.
 
-The encoding side (:mod:`~auv_mujoco.render.video`, :mod:`~auv_mujoco.render.ffmpeg`:
-mediapy, which imports matplotlib) is imported on first use of its names, so a render
+The main process's side (:mod:`~auv_mujoco.render.video` and the encoder,
+:mod:`~auv_mujoco.render.ffmpeg`) is imported on first use of its names, so a render
 worker process, which imports only :mod:`~auv_mujoco.render.worker`, starts without it.
 """
 

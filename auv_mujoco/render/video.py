@@ -2,8 +2,9 @@
 
 :class:`VideoRenderer` holds a pool of render processes (spawned with the selected GL
 backend) and one ffmpeg encoder per video: while the workers render later chunks, the
-main process feeds finished chunks to ffmpeg (imageio-ffmpeg's bundled binary, through
-mediapy), so encoding overlaps rendering. Each MP4 is written to a temporary name and
+main process feeds finished chunks to ffmpeg (imageio-ffmpeg's bundled binary: an
+:class:`~auv_mujoco.render.encoder.H264Writer`, each chunk written to its pipe whole), so
+encoding overlaps rendering. Each MP4 is written to a temporary name and
 renamed when complete: an interrupted render leaves no half-written file.
 """
 
@@ -14,20 +15,18 @@ import dataclasses
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-import mediapy
-
 from auv_mujoco.errors import RenderError
 from auv_mujoco.io import atomic_path
 from auv_mujoco.processes import WorkerPool, process_pool
 from auv_mujoco.render.backend import backend_environment, select_backend
-from auv_mujoco.render.ffmpeg import ffmpeg_exe
+from auv_mujoco.render.encoder import H264Writer
 from auv_mujoco.render.scene import Track
 from auv_mujoco.render.settings import RenderSettings, frame_times
 from auv_mujoco.render.worker import RenderJob, ping, render_chunk
 
 __all__ = ["CODEC", "VideoRenderer", "make_tracks", "render_video"]
 
-CODEC = "libx264"
+CODEC = "libx264"  # H264Writer's
 _FFMPEG_ARGS = ("-f", "mp4", "-movflags", "+faststart")  # -f: the temporary name ends .tmp
 # x264 options beyond a preset: veryfast with superfast's subpixel refinement encodes the
 # seabed's moving squares ~30 % faster for ~4 % larger files (same crf, still yuv420p).
@@ -106,19 +105,13 @@ class VideoRenderer:
         job = RenderJob(tracks, settings, self.model_path)
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        mediapy.set_ffmpeg(ffmpeg_exe())
         with atomic_path(path) as tmp:
             job = dataclasses.replace(job, partial_output=str(tmp))
-            try:
-                with mediapy.VideoWriter(tmp, shape=job.shape, fps=settings.fps,
-                                         codec=CODEC, crf=settings.crf,
-                                         ffmpeg_args=[*_FFMPEG_ARGS, "-preset",
-                                                      settings.preset,
-                                                      *_X264_EXTRA.get(settings.preset,
-                                                                       ())]) as writer:
-                    self._encode(job, writer, progress)
-            except RuntimeError as exc:
-                raise RenderError(f"encoding {path} failed: {exc}") from exc
+            with H264Writer(tmp, job.shape, settings.fps, crf=settings.crf,
+                            preset=settings.preset,
+                            options=[*_X264_EXTRA.get(settings.preset, ()),
+                                     *_FFMPEG_ARGS]) as writer:
+                self._encode(job, writer, progress)
         return path
 
     def _encode(self, job: RenderJob, writer, progress) -> None:
@@ -140,8 +133,7 @@ class VideoRenderer:
     @staticmethod
     def _drain(future, writer, progress) -> None:
         frames = future.result()
-        for frame in frames:
-            writer.add_image(frame)
+        writer.write(frames)
         if progress is not None:
             progress(len(frames))
 
