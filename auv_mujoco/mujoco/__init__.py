@@ -8,23 +8,31 @@ that measure and fit this plant live in :mod:`auv_mujoco.studies`; nothing here 
 the simulator.
 """
 
-from auv_mujoco.mujoco.hydrodynamics import (
-    FLUID,
-    HYDRODYNAMICS,
-    FluidHull,
-    FluidMedium,
-    Table1Split,
-    table1_split,
-)
-from auv_mujoco.mujoco.model import (
-    DEFAULT_MODEL,
-    MODELS_DIR,
-    VEHICLE_MODEL,
-    VehicleIds,
-    load_model,
-    resolve_ids,
-)
-from auv_mujoco.mujoco.passive import PassiveForces
+import importlib
+
+# Each public name and its module, imported on first use (PEP 562): the renderer needs
+# the model loader only, and the hydrodynamics bring in the compiled laws (numba).
+_HOMES = {
+    **dict.fromkeys(("FLUID", "HYDRODYNAMICS", "FluidHull", "FluidMedium", "Table1Split",
+                     "table1_split"), "auv_mujoco.mujoco.hydrodynamics"),
+    **dict.fromkeys(("DEFAULT_MODEL", "MODELS_DIR", "VEHICLE_MODEL", "VehicleIds",
+                     "load_model", "resolve_ids"), "auv_mujoco.mujoco.model"),
+    "PassiveForces": "auv_mujoco.mujoco.passive",
+}
+
+
+def __getattr__(name: str):
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted({*globals(), *__all__})
+
 
 __all__ = [
     "DEFAULT_MODEL",
