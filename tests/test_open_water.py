@@ -8,6 +8,7 @@ import pytest
 
 from auv_mujoco import simulate
 from auv_mujoco.controllers import ControllerGains
+from auv_mujoco.errors import ConfigError
 from auv_mujoco.reference import make_reference
 from auv_mujoco.studies import open_water
 
@@ -38,3 +39,24 @@ def test_margins_and_the_printed_verdicts():
     line = open_water.format_table([row])[2]
     assert line.split()[:4] == ["hybrid", "1.000", "mm", "2.500"]
     assert line.endswith("met by 0.5 mm, missed by 1 mm")
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["--duration", "1"], "error: --t-from=5.0 is invalid: expected a time from 0 to 0.9 s "
+                          "(at least 100 samples of the 1 s run after it)"),
+    (["--duration", "0"], "error: argument --duration: expected a finite number > 0, got '0'"),
+    (["--t-from", "nan"], "error: argument --t-from: expected a finite number >= 0, got "
+                          "'nan'"),
+    (["--duration", "0.05", "--t-from", "0"], "error: --t-from=0.0 is invalid: expected a run "
+                                              "longer than 0.1 s for any window"),
+])
+def test_a_window_without_samples_is_one_line_before_any_run(argv, line, capsys):
+    with pytest.raises(SystemExit) as info:
+        open_water.main(argv)
+    assert info.value.code == 2
+    assert capsys.readouterr().err == line + "\n"
+
+
+def test_measure_refuses_an_empty_window_instead_of_a_nan():
+    with pytest.raises(ConfigError, match="t_from=5.0 is invalid"):
+        open_water.measure(duration=1.0)
