@@ -186,6 +186,10 @@ class Scenario:
                                             for v in owners) + ")")
         set_(self, "current", as_current(self.current))
         self._check_actuation(vehicle)
+        if self.actuators == "thrusters" and any(self.thrust_offset):
+            raise ConfigError(p + "thrust_offset", self.thrust_offset,
+                              "(0, 0, 0) with thrusters (each thruster has its own "
+                              "position)")
         set_(self, "position_limit", check_positive(p + "position_limit", self.position_limit))
         set_(self, "velocity_limit", check_positive(p + "velocity_limit", self.velocity_limit))
 

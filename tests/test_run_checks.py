@@ -160,6 +160,12 @@ def test_whole_steps_in_the_api_with_float_rounding_tolerated():
      "renders no video)"),
     (["--videos", "v", "--no-video"], "error: --videos conflicts with --no-video (which "
      "renders no video)"),
+    (["--actuators", "thrusters"], "error: --actuators thrusters conflicts with the 6-DOF "
+     "study (its cases move the thrust line off the centre of gravity, which thrusters, each "
+     "at its own position, do not have): add --dof 3"),
+    (["--actuators", "thrusters", "--dof", "6"], "error: --actuators thrusters conflicts "
+     "with the 6-DOF study (its cases move the thrust line off the centre of gravity, which "
+     "thrusters, each at its own position, do not have): add --dof 3"),
     (["--figure-format", "svg", "--no-figures"], "error: --figure-format conflicts with "
      "--no-figures (which draws no figures)"),
     (["--figure-format", "svg,svg"], "error: argument --figure-format: 'svg,svg': expected a "
@@ -228,3 +234,10 @@ def test_a_huge_value_is_echoed_shortened(option, capsys):
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and len(err) < 300
     assert f"argument {option}: " in err and "'" + "x" * 60 + "...'" in err
+
+
+def test_a_thrust_line_off_the_centre_with_thrusters_is_refused_by_the_scenario():
+    with pytest.raises(ConfigError) as info:
+        Scenario(vehicle="free", thrust_offset=(0.0, 0.0, -0.1), actuators="thrusters")
+    assert str(info.value) == ("Scenario.thrust_offset=(0.0, 0.0, -0.1) is invalid: expected "
+                               "(0, 0, 0) with thrusters (each thruster has its own position)")

@@ -28,6 +28,7 @@ from auv_mujoco.render.settings import (
 )
 from auv_mujoco.result import FORMATS
 from auv_mujoco.run.plan import NOISE_CONTROLLERS
+from auv_mujoco.studies.six_dof import SIX_DOF_CONTROLLERS
 from auv_mujoco.vehicles import FREE, PLANAR, VEHICLES, Vehicle, vehicle_of_dof
 
 __all__ = ["DESCRIPTION", "OPTION_OF_FIELD", "build_parser", "check_conflicts",
@@ -225,6 +226,19 @@ def studied_vehicles(dof: int | None) -> tuple[Vehicle, ...]:
     return tuple(VEHICLES.values()) if dof is None else (vehicle_of_dof(dof),)
 
 
+def _six_dof_study_runs(args: argparse.Namespace) -> bool:
+    """Whether the job runs the 6-DOF study (as :func:`auv_mujoco.run.plan.plan_study`
+    plans it): with ``--dof 6``, or with both studies when ``--engine`` has MuJoCo and a
+    6-DOF controller is given or among ``--controller``."""
+    studied = studied_vehicles(args.dof)
+    if FREE not in studied:
+        return False
+    if PLANAR not in studied:
+        return True
+    return "mujoco" in args.engine and (args.six_dof_controller is not None or any(
+        c in args.controller for c in SIX_DOF_CONTROLLERS))
+
+
 def check_conflicts(args: argparse.Namespace) -> None:
     """An AUVError (one line naming both options) for options that contradict each
     other: one would be silently ignored, or would add runs the other excludes."""
@@ -239,6 +253,10 @@ def check_conflicts(args: argparse.Namespace) -> None:
                               ("--render-workers", args.render_workers is not None)):
             if given:
                 raise AUVError(f"{option} conflicts with --no-video (which renders no video)")
+    if args.actuators == "thrusters" and _six_dof_study_runs(args):
+        raise AUVError("--actuators thrusters conflicts with the 6-DOF study (its cases move "
+                       "the thrust line off the centre of gravity, which thrusters, each at "
+                       "its own position, do not have): add --dof 3")
     if args.no_figures and args.figure_format != DEFAULT_FORMATS:
         raise AUVError("--figure-format conflicts with --no-figures (which draws no figures)")
     if args.overwrite and args.out is None:
