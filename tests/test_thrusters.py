@@ -182,7 +182,7 @@ def test_the_paper_s_hybrid_law_through_thrusters_on_both_engines(tmp_path):
     (dict(actuators="thrusters", compiled=True),
      "compiled=True is invalid: expected a supported case: thrusters are not compiled yet"),
     (dict(actuators="thrusters", vehicle="free", thrust_offset=(0.0, 0.0, 0.1)),
-     "thrust_offset=(0.0, 0.0, 0.1) is invalid: expected (0, 0, 0) with thrusters (each "
+     "Scenario.thrust_offset=(0.0, 0.0, 0.1) is invalid: expected (0, 0, 0) with thrusters (each "
      "thruster has its own position)"),
 ])
 def test_bad_actuation_input_is_one_line_before_the_run(kwargs, message):
