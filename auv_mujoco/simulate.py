@@ -104,7 +104,8 @@ def simulate(controller: str | Callable | RunConfig = "hybrid", engine: str = "a
                           + ", ".join(map(repr, sorted(CONTROLLERS))))
     # The run's canonical description, checked before anything is built: names, types
     # and the option table (an option without effect on this run is refused).
-    sensor_specs = check_sensors(sensors, vehicle_of(scenario), scenario.dt)
+    sensor_specs = check_sensors(sensors, vehicle_of(scenario), scenario.dt,
+                                 scenario.duration)
     run = _run_config(run_name, engine, scenario, params, gains, e_opts, sensor_specs)
     layout = vehicle_of(scenario).thrusters if scenario.actuators == "thrusters" else None
     faults = (check_faults(fault_dicts(scenario.thruster_faults), layout, scenario.duration)

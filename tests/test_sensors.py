@@ -192,3 +192,17 @@ def test_sensors_beside_a_run_config_name_the_way_that_works():
     run = simulate(config.controller, config.engine, **config.simulate_kwargs(),
                    sensors={"position": {"std": 0.1, "rate": 100.0}})
     assert run.measured.shape == (51, 2)
+
+
+def test_two_spellings_of_one_sensor_are_one_run_and_a_latency_past_the_run_is_refused():
+    runs = [simulate("pd", duration=0.02, seed=1, sensors={"position": {
+        "std": 0.01, "rate": rate, "latency": latency}})
+        for rate, latency in ((500.0, 0.002), (500.0000001, 0.0020000000001))]
+    assert runs[0].metadata["config_hash"] == runs[1].metadata["config_hash"]
+    assert np.array_equal(runs[0].measured, runs[1].measured)
+    assert runs[1].metadata["sensors"]["sensors"]["position"]["rate"] == 500.0
+    with pytest.raises(ConfigError) as info:
+        simulate("pd", duration=0.02, sensors={"position": {"std": 0.01, "latency": 0.05}})
+    assert str(info.value) == ("sensors.position.latency=0.05 is invalid: expected a latency "
+                               "shorter than the run (0.02 s): no sample of this one would "
+                               "ever arrive")

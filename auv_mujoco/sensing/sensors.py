@@ -11,8 +11,8 @@ in what the controller is handed each step, the part of the state each sensor me
 
 with ``z_k`` standard normal, one draw per component per sample instant, from the
 sensor's own stream ``SeedSequence([seed, STREAM, code])`` (``code`` fixed per sensor
-name, :data:`SENSORS`): the same seed gives the same measurements on every engine and
-in every process, and adding a sensor changes neither the disturbance E, the current,
+name, :data:`SENSORS`): the same seed gives the same noise and sample clock on every
+engine and in every process (so measurements of the same state are equal), and adding a sensor changes neither the disturbance E, the current,
 nor another sensor's noise. Between sample instants the value is held (zero-order
 hold). Before the first sample has arrived (``n < D``) the controller sees sample 0:
 the vehicle is taken to have rested at its initial state before ``t = 0``.
@@ -94,12 +94,16 @@ def _number(where: str, value) -> float:
     return float(value)
 
 
-def check_sensors(sensors, vehicle, dt: float) -> tuple[SensorSpec, ...]:
+def check_sensors(sensors, vehicle, dt: float,
+                  duration: float | None = None) -> tuple[SensorSpec, ...]:
     """``sensors``: None, or a dict ``{name: {"std": >= 0, "rate": (0, 1/dt] [Hz],
     "latency": >= 0 [s]}}`` with names of :data:`SENSORS` the ``vehicle`` has
     (``rate`` defaults to every step, ``std`` and ``latency`` to 0; the period
-    ``1/rate`` and the latency whole numbers of steps); the sensors in
-    :data:`SENSORS` order. One ConfigError naming the sensor and the field otherwise."""
+    ``1/rate`` and the latency whole numbers of steps, the latency shorter than a run of
+    ``duration`` [s] if given); the sensors in :data:`SENSORS` order, each rate and
+    latency as its whole steps give it (``1 / (period dt)``, ``delay dt``: two spellings
+    of one sensor are one run). One ConfigError naming the sensor and the field
+    otherwise."""
     if sensors is None:
         return ()
     if not isinstance(sensors, dict) or not sensors:
@@ -147,10 +151,13 @@ def check_sensors(sensors, vehicle, dt: float) -> tuple[SensorSpec, ...]:
         if delay is None:
             raise ConfigError(f"{where}.latency", latency, "a latency of a whole number of "
                               f"steps of dt={dt:g} s")
+        if duration is not None and delay * dt >= duration * (1 - 1e-12):
+            raise ConfigError(f"{where}.latency", latency, f"a latency shorter than the run "
+                              f"({duration:g} s): no sample of this one would ever arrive")
         if std == 0 and period == 1 and delay == 0:
             raise ConfigError(where, spec, "a sensor with noise, a rate below 1/dt or a "
                               "latency (this one gives the exact state: leave it out)")
-        out.append(SensorSpec(name, std, rate, latency, period, delay))
+        out.append(SensorSpec(name, std, 1.0 / (period * dt), delay * dt, period, delay))
     return tuple(out)
 
 
