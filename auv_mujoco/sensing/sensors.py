@@ -12,8 +12,8 @@ in what the controller is handed each step, the part of the state each sensor me
 with ``z_k`` standard normal, one draw per component per sample instant, from the
 sensor's own stream ``SeedSequence([seed, STREAM, code])`` (``code`` fixed per sensor
 name, :data:`SENSORS`): the same seed gives the same noise and sample clock on every
-engine and in every process (so measurements of the same state are equal), and adding a sensor changes neither the disturbance E, the current,
-nor another sensor's noise. Between sample instants the value is held (zero-order
+engine and in every process (so measurements of the same state are equal), and adding
+a sensor changes neither the disturbance E, the current, nor another sensor's noise. Between sample instants the value is held (zero-order
 hold). Before the first sample has arrived (``n < D``) the controller sees sample 0:
 the vehicle is taken to have rested at its initial state before ``t = 0``.
 
