@@ -14,8 +14,9 @@ sensor's own stream ``SeedSequence([seed, STREAM, code])`` (``code`` fixed per s
 name, :data:`SENSORS`): the same seed gives the same noise and sample clock on every
 engine and in every process (so measurements of the same state are equal), and adding
 a sensor changes neither the disturbance E, the current, nor another sensor's noise.
-Between sample instants the value is held (zero-order hold). Before the first sample has arrived (``n < D``) the controller sees sample 0:
-the vehicle is taken to have rested at its initial state before ``t = 0``.
+Between sample instants the value is held (zero-order hold). Before the first sample
+has arrived (``n < D``) the controller sees sample 0: the vehicle is taken to have
+rested at its initial state before ``t = 0``.
 
 :func:`check_sensors` checks the option before a run (one :class:`ConfigError` naming
 the sensor and the field); :class:`Sensing` is a run's sensors and their record.
