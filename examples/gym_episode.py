@@ -20,6 +20,7 @@ import numpy as np
 from tqdm import tqdm
 
 import auv_mujoco.gym as auv_gym
+from auv_mujoco.clitools import number
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.errors import AUVError
 from auv_mujoco.io import atomic_path
@@ -27,6 +28,9 @@ from auv_mujoco.io import atomic_path
 __all__ = ["main", "run_episode"]
 
 TASKS = {auv_gym.env_id(t).split("/")[1].removesuffix("-v0"): t for t in auv_gym.ENV_IDS}
+# The registered laws that act in the plane (the suite's tasks are planar).
+PLANE_CONTROLLERS = sorted(c for c in CONTROLLERS
+                           if not getattr(CONTROLLERS.lookup(c), "in_depth_only", False))
 
 
 def run_episode(env, policy, *, seed: int, seconds: float, frames: int = 0,
@@ -64,14 +68,14 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--task", choices=sorted(TASKS), default="TrackLissajous",
                    help="environment auv_mujoco/<task>-v0 (default: %(default)s)")
-    p.add_argument("--controller", choices=sorted(CONTROLLERS), default="hybrid",
+    p.add_argument("--controller", choices=PLANE_CONTROLLERS, default="hybrid",
                    help="the controller run beside the random policy (default: %(default)s)")
-    p.add_argument("--seconds", type=float, default=10.0,
+    p.add_argument("--seconds", type=number("float", 0.0, strict=True), default=10.0,
                    help="episode length [s] (default: %(default)s)")
     p.add_argument("--seed", type=int, default=0, help="reset seed (default: %(default)s)")
     p.add_argument("--out", type=Path, default=Path("runs/gym_episode.png"),
                    help="PNG strip of the controller's episode (default: %(default)s)")
-    p.add_argument("--frames", type=int, default=5, help="frames in the strip")
+    p.add_argument("--frames", type=number("int", 1), default=5, help="frames in the strip")
     p.add_argument("--no-render", action="store_true", help="render and write nothing")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     return p
@@ -80,7 +84,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     name = auv_gym.env_id(TASKS[args.task])
-    frames = 0 if args.no_render else max(1, args.frames)
+    frames = 0 if args.no_render else args.frames
     try:
         env = gymnasium.make(name, task_kwargs={"time_limit": args.seconds},
                              render_mode=None if args.no_render else "rgb_array",

@@ -21,12 +21,18 @@ import numpy as np
 from tqdm import tqdm
 
 from auv_mujoco import suite
+from auv_mujoco.clitools import number
 from auv_mujoco.controllers import CONTROLLERS
 from auv_mujoco.errors import AUVError
 from auv_mujoco.io import atomic_path
 from auv_mujoco.suite.policy import ControllerPolicy
 
 __all__ = ["main", "render_episode"]
+
+
+# The registered laws that act in the plane (the suite's tasks are planar).
+PLANE_CONTROLLERS = sorted(c for c in CONTROLLERS
+                           if not getattr(CONTROLLERS.lookup(c), "in_depth_only", False))
 
 
 def _random_policy(env, seed):
@@ -66,13 +72,15 @@ def _write(path: Path, frames: np.ndarray, fps: float, strip: int) -> None:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--task", choices=suite.ALL_TASKS, default="track_lissajous")
-    p.add_argument("--controller", choices=[*sorted(CONTROLLERS), "random"], default="hybrid")
-    p.add_argument("--seconds", type=float, default=10.0, help="episode length [s]")
+    p.add_argument("--controller", choices=[*PLANE_CONTROLLERS, "random"], default="hybrid")
+    p.add_argument("--seconds", type=number("float", 0.0, strict=True), default=10.0,
+                   help="episode length [s]")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, default=Path("runs/suite_episode.mp4"),
                    help=".mp4 or .png (default: %(default)s)")
-    p.add_argument("--fps", type=float, default=20.0)
-    p.add_argument("--strip", type=int, default=6, help="frames in a .png strip")
+    p.add_argument("--fps", type=number("float", 0.0, strict=True), default=20.0)
+    p.add_argument("--strip", type=number("int", 1), default=None,
+                   help="frames in a .png strip (default 6)")
     p.add_argument("--camera", default="chase", help="a camera of models/scene.xml")
     p.add_argument("--size", type=int, nargs=2, default=(240, 320), metavar=("H", "W"))
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -84,6 +92,10 @@ def main(argv=None) -> int:
     if args.out.suffix.lower() not in (".mp4", ".png"):
         print(f"error: --out={args.out} must end in .mp4 or .png", file=sys.stderr)
         return 2
+    if args.strip is not None and args.out.suffix.lower() != ".png":
+        print("error: --strip is for a .png --out (a video has every frame)", file=sys.stderr)
+        return 2
+    args.strip = 6 if args.strip is None else args.strip
     try:
         env = suite.load(args.task, {"random": args.seed, "time_limit": args.seconds})
         policy = (_random_policy(env, args.seed) if args.controller == "random"

@@ -130,3 +130,21 @@ def test_the_examples_show_progress_per_step_unless_quiet(capsys):
     suite_example = _example("suite_episode")
     args = suite_example._parser().parse_args(["--quiet"])
     assert args.quiet and not suite_example._parser().parse_args([]).quiet
+
+
+def test_the_examples_refuse_what_they_would_clip_or_ignore(capsys):
+    gym_example, suite_example = _example("gym_episode"), _example("suite_episode")
+    assert "pid" not in gym_example.PLANE_CONTROLLERS  # a law for paths in depth only
+    assert gym_example.PLANE_CONTROLLERS == suite_example.PLANE_CONTROLLERS
+    for parser, argv in ((gym_example._parser(), ["--frames", "0"]),
+                         (gym_example._parser(), ["--seconds", "nan"]),
+                         (gym_example._parser(), ["--controller", "pid"]),
+                         (suite_example._parser(), ["--strip", "0"]),
+                         (suite_example._parser(), ["--seconds", "-1"])):
+        with pytest.raises(SystemExit) as info:
+            parser.parse_args(argv)
+        assert info.value.code == 2
+    capsys.readouterr()
+    assert suite_example.main(["--strip", "3", "--out", "runs/x.mp4"]) == 2
+    assert capsys.readouterr().err == ("error: --strip is for a .png --out (a video has every "
+                                       "frame)\n")

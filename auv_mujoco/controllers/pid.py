@@ -27,6 +27,7 @@ class PIDController(Controller):
     gains_used = (*Controller.gains_used, "pid_kp", "pid_ki", "pid_kd", "observer",
                   "observer_gain")
     uses_model = True
+    in_depth_only = True  # no law for a path in the plane (the suite's tasks, the paper's)
 
     def control(self, t, eta, nu):
         raise NotImplementedError("the pid law acts on the free vehicle's four axes "
