@@ -185,6 +185,11 @@ class Scenario:
                               + " or ".join(f"{v.dof}-DOF vehicle: {_spelled(v)}"
                                             for v in owners) + ")")
         set_(self, "current", as_current(self.current))
+        if REFERENCES[self.reference].has_depth and 2 not in vehicle.slots:
+            raise ConfigError(p + "reference", self.reference,
+                              f"a reference in the plane ('paper' or 'circle') for vehicle "
+                              f"{vehicle.name!r}, which does not move in depth (a reference "
+                              f"in depth needs the free vehicle: vehicle='free' or dof=6)")
         self._check_actuation(vehicle)
         if self.actuators == "thrusters" and any(self.thrust_offset):
             raise ConfigError(p + "thrust_offset", self.thrust_offset,

@@ -111,6 +111,20 @@ def test_a_reference_in_depth_on_the_planar_vehicle_is_refused(name):
     with pytest.raises(ConfigError) as info:
         simulate("hybrid", "analytic", duration=0.05, reference=name)
     assert str(info.value) == (
-        f"reference={name!r} is invalid: expected a reference in the plane ('paper' or "
+        f"Scenario.reference={name!r} is invalid: expected a reference in the plane ('paper' or "
         "'circle') for vehicle 'planar', which does not move in depth (a reference in depth "
         "needs the free vehicle: vehicle='free' or dof=6)")
+
+
+def test_every_surface_refuses_a_reference_in_depth_on_the_planar_vehicle_before_a_run(
+        tmp_path, capsys):
+    from auv_mujoco.run import main
+
+    path = tmp_path / "helix.toml"
+    path.write_text('[scenario]\nreference = "helix"\n')
+    assert main(["--config", str(path), "--no-video", "--out", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err == (
+        f"error: {path}: [scenario] reference='helix' is invalid: expected a reference in "
+        "the plane ('paper' or 'circle') for vehicle 'planar', which does not move in depth "
+        "(a reference in depth needs the free vehicle: vehicle='free' or dof=6)\n")
+    assert not (tmp_path / "out").exists()  # nothing made, not even the lock
