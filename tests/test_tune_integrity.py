@@ -423,11 +423,12 @@ def test_a_non_finite_objective_is_a_measured_failure(tmp_path, monkeypatch):
 
 def test_report_only_never_creates_a_storage_or_a_study(tmp_path, capsys, fake):
     out = tmp_path / "o"
-    assert main(["--report-only", "--out", str(out), *CLI]) == 2
+    report = [a for a in CLI if a not in ("--population", "4", "--workers", "0")]
+    assert main(["--report-only", "--out", str(out), *report]) == 2
     assert "--report-only reads one" in _one_line(capsys.readouterr().err)
     assert not (out / "study.journal").exists() and not (out / "study.db").exists()
     tune(_spec(out, None, 2, study="kept"), write=False)
-    assert main(["--report-only", "--out", str(out), "--study", "other", *CLI]) == 2
+    assert main(["--report-only", "--out", str(out), "--study", "other", *report]) == 2
     assert "it holds 'kept'" in _one_line(capsys.readouterr().err)
     assert [s.study_name for s in optuna.get_all_study_summaries(
         open_storage(f"journal:{out / 'study.journal'}"))] == ["kept"]

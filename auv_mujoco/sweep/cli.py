@@ -52,8 +52,10 @@ DEFAULT_OUT = Path("runs/sweep")  # under runs/, which git ignores; resumed run 
 MAX_RUNS = 1_000_000  # runs in one sweep: more would fill memory before the first run
 
 EPILOG = f"""\
-checks: every option and the --config file are checked before the first run; a bad
-value is one line naming it and the allowed range. Options that contradict each other
+checks: every option and the --config file are checked before the first run, and so
+is every run as simulate() checks it (a controller that cannot drive the scenario, a
+reference in depth on the planar vehicle; --dry-run too); a bad value is one line
+naming it and the allowed range. Options that contradict each other
 are refused, not silently chosen between: --random (its draws replace the seeds x
 noise x perturb grid) with --seeds, --noise or --perturb; --dask with --workers; the
 same field twice in --perturb, --gain or --random-perturb, or the same ENGINE:KEY twice
@@ -73,7 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
     add = p.add_argument
     add("--config", metavar="FILE.toml", type=path_text, help="sweep file: [sweep], "
         "[vehicle], [controller], [scenario] tables (see auv_mujoco.sweep.spec_file)")
-    add("--controllers", metavar="A,B", help="controllers, comma list (default: all registered)")
+    add("--controllers", metavar="A,B", help="controllers, comma list (default: every "
+        "registered one that can run the scenario)")
     add("--engines", metavar="A,B", help="engines, comma list (default analytic)")
     add("--seeds", metavar="LIST", help=f"disturbance seeds: {SEEDS_RULE} (default 0)")
     add("--noise", metavar="S1,S2", help="disturbance sigma [N, N, N m] (Eq. 33), comma list; "

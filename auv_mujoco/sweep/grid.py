@@ -98,6 +98,52 @@ def _is_default(field: str, name: str, value) -> bool:
     return freeze(getattr(default(), name)) == freeze(value)
 
 
+# simulate()'s names of what it refuses when it builds a run, as the sweep's fields.
+_RUN_FIELDS = {"controller": "sweep.controllers", "reference": "scenario.reference",
+               "vehicle": "scenario.vehicle", "ControllerGains.": "controller."}
+
+
+def check_runnable(config: RunConfig, checked: set | None = None,
+                   fields: dict | None = None) -> None:
+    """Refuse (a ConfigError named as the sweep's field) a run that :func:`simulate`
+    would refuse when it builds it (a controller on a vehicle or reference it cannot
+    drive, a reference in depth on the planar vehicle, thruster faults, the memory a
+    run needs), before any run starts. ``checked``: the builds already checked (the
+    parts of a run these checks read), so a large grid builds each once. ``fields``:
+    the names to give simulate()'s fields (default the sweep's)."""
+    from auv_mujoco.actuation.dynamics import check_faults, fault_dicts
+    from auv_mujoco.controllers import make_controller
+    from auv_mujoco.controllers.six_dof import on_vehicle
+    from auv_mujoco.memory import check_run_memory
+    from auv_mujoco.reference import make_reference
+    from auv_mujoco.vehicles import vehicle_of
+
+    build = (config.controller, config.duration, config.dt, config.vehicle, config.gains,
+             config.scenario)
+    if checked is not None:
+        if build in checked:
+            return
+        checked.add(build)
+    try:
+        scenario, params, gains, _ = config.parts()
+        vehicle = vehicle_of(scenario)
+        if scenario.actuators == "thrusters":
+            check_faults(fault_dicts(scenario.thruster_faults), vehicle.thrusters,
+                         scenario.duration)
+        check_run_memory(scenario)
+        reference = make_reference(scenario.reference)
+        on_vehicle(make_controller(config.controller, params, gains, reference, scenario.dt,
+                                   capacity=2), vehicle)
+    except ConfigError as err:
+        field = err.field.removeprefix("RunConfig.")
+        for old, new in (_RUN_FIELDS if fields is None else fields).items():
+            if field == old or (old.endswith(".") and field.startswith(old)):
+                field = new + field.removeprefix(old) if old.endswith(".") else new
+                break
+        raise ConfigError(field, err.value, f"{err.expected} (run {config.controller!r} on "
+                          f"{config.engine!r})") from None
+
+
 def _broadcast_gain(name: str, value):
     """A scalar for a vector gain means the same value on every axis."""
     default = getattr(ControllerGains(), name)
@@ -112,7 +158,7 @@ def _broadcast_gain(name: str, value):
 class SweepSpec:
     """A robustness study (see the module docstring for every field)."""
 
-    controllers: tuple[str, ...] = tuple(CONTROLLERS)
+    controllers: tuple[str, ...] | None = None  # None: every registered one that can run
     engines: tuple[str, ...] = ("analytic",)
     seeds: tuple[int, ...] = (0,)
     noise: tuple[float, ...] = (0.1,)
@@ -130,9 +176,13 @@ class SweepSpec:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "controllers", tuple(
-            check_choice(f"sweep.controllers[{i}]", c, CONTROLLERS)
-            for i, c in enumerate(_nonempty("sweep.controllers", self.controllers))))
+        default_controllers = self.controllers is None
+        if not default_controllers:
+            set_(self, "controllers", tuple(
+                check_choice(f"sweep.controllers[{i}]", c, CONTROLLERS)
+                for i, c in enumerate(_nonempty("sweep.controllers", self.controllers))))
+        else:
+            set_(self, "controllers", tuple(CONTROLLERS))
         set_(self, "engines", tuple(
             check_choice(f"sweep.engines[{i}]", e, ENGINES)
             for i, e in enumerate(_nonempty("sweep.engines", self.engines))))
@@ -157,6 +207,8 @@ class SweepSpec:
         self._check_gains()
         self._check_scenario()
         self._check_engine_options()
+        if default_controllers:
+            set_(self, "controllers", self._runnable_controllers())
 
     def _check_timing(self):
         set_ = object.__setattr__
@@ -291,7 +343,27 @@ class SweepSpec:
                         out.setdefault(cfg, None)
         runs = list(out)
         self._check_axes_act(runs)
+        checked: set = set()
+        for run in runs:
+            check_runnable(run, checked)
         return runs
+
+    def _runnable_controllers(self) -> tuple[str, ...]:
+        """The registered controllers that can run this sweep's scenario (``"pid"`` only
+        on the free vehicle tracking a reference in depth, the paper's laws elsewhere);
+        all of them if none can (the check of :meth:`runs` then names why)."""
+        runnable = []
+        for controller in CONTROLLERS:
+            try:
+                for engine in self.engines:
+                    check_runnable(RunConfig.active(
+                        controller=controller, engine=engine, duration=self.duration,
+                        dt=self.dt, vehicle=self.vehicle, gains=self._gain_combos()[0],
+                        scenario=self.scenario))
+            except ConfigError:
+                continue
+            runnable.append(controller)
+        return tuple(runnable) or tuple(CONTROLLERS)
 
     def _check_axes_act(self, runs: list[RunConfig]) -> None:
         """Each option of the sweep acts on some run (a run it has no effect on leaves

@@ -8,6 +8,8 @@ a vector),
 ``outcome`` (``"ok"``, ``"diverged"``, or ``"failed"``: the run could not be computed,
 ``failure`` says why), ``success``, every metric of the steady-state
 window (``max_abs_e`` [m], ``rms_e_x``..., ``tv_tau_X`` [N/s], ``hf_power_fraction``...),
+every other numeric metric some run has (a run with thrusters: ``unmet_share``,
+``rms_unmet_X``..., ``max_abs_thrust``; NaN in the rows of the runs without it),
 ``wall_s`` and, for a diverged run, ``divergence_t`` [s] and ``divergence_variable``;
 ``noise_level`` and ``perturb_level`` group ``noise_std`` and ``perturb_size`` for the
 success-rate tables and figures: the values themselves when there are at most
@@ -68,6 +70,7 @@ def summary_rows(records: list[dict], tolerance: float) -> list[dict]:
     """One flat row per record (see the module docstring); all rows share one schema."""
     perturbed = sorted({k for r in records for k in r["config"]["perturbation"]})
     gained = sorted({k for r in records for k in r["config"]["gains"]})
+    extra = _extra_metrics(records)
     rows = []
     for record in records:
         cfg, m = record["config"], record["metrics"]
@@ -82,6 +85,7 @@ def summary_rows(records: list[dict], tolerance: float) -> list[dict]:
         row["outcome"] = record["outcome"]
         row["success"] = bool(record["outcome"] == "ok" and err <= tolerance)
         row.update({name: _num(m.get(name)) for name in ROW_METRICS})
+        row.update({name: _num(m.get(name)) for name in extra})
         div = record.get("divergence") or {}
         row["divergence_t"] = _num(div.get("t"))
         row["divergence_variable"] = div.get("variable") or ""
@@ -91,6 +95,21 @@ def summary_rows(records: list[dict], tolerance: float) -> list[dict]:
         for row, value in zip(rows, levels([r[column] for r in rows]), strict=True):
             row[level] = value
     return rows
+
+
+def _extra_metrics(records: list[dict]) -> list[str]:
+    """The numeric metrics some run has beyond :data:`ROW_METRICS` (a run with thrusters:
+    ``unmet_share``, ``rms_unmet_X``..., ``max_abs_thrust``), sorted: a column each,
+    NaN in the rows of the runs without it."""
+    names: dict[str, bool] = {}
+    for record in records:
+        for name, value in (record.get("metrics") or {}).items():
+            if name in ROW_METRICS or name == "t_from":
+                continue
+            number = value is None or (isinstance(value, (int, float))
+                                       and not isinstance(value, bool))
+            names[name] = names.get(name, True) and number
+    return sorted(name for name, number in names.items() if number)
 
 
 def aggregate(rows: list[dict], by: tuple[str, ...]) -> list[dict]:

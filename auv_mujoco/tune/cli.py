@@ -127,7 +127,9 @@ def build_parser() -> argparse.ArgumentParser:
     add("--no-confirm", action="store_true",
         help="skip re-running the best chattering-free hybrid on MuJoCo")
     add("--report-only", action="store_true",
-        help="write the outputs of the stored study without running trials")
+        help="write the outputs of the stored study without running trials (nor "
+        "writing to its storage; not with --trials, --workers, --sampler, --seed, "
+        "--population)")
     add("--no-progress", action="store_true", help="hide the progress bar")
     return p
 
@@ -213,9 +215,21 @@ def spec_from_args(args) -> tuple[TuneSpec, bool]:
     return TuneSpec(**kwargs), "out" in kwargs
 
 
+# Options that only say how trials run: with --report-only (no trial runs) none acts.
+RUN_ONLY = ("trials", "workers", "sampler", "seed", "population")
+
+
 def _check_report_only(spec: TuneSpec, args, out_given: bool) -> None:
-    """``--report-only`` needs the study to report: ``--out`` or ``--storage``."""
-    if args.report_only and spec.storage is None and not out_given:
+    """``--report-only`` needs the study to report: ``--out`` or ``--storage``; and it
+    runs no trial, so an option that only says how trials run is refused (naming it)."""
+    if not args.report_only:
+        return
+    given = [f"--{name}" for name in RUN_ONLY if getattr(args, name) is not None]
+    if given:
+        raise ConfigError("--report-only", True, f"no {', '.join(given)} with it (they say "
+                          "how trials run, and --report-only runs none: it writes the "
+                          "outputs of the stored study)")
+    if spec.storage is None and not out_given:
         raise ConfigError("--report-only", True, "--out DIR (or --storage URL) naming the "
                           "study to report: without them the job makes a new, empty "
                           "directory")
@@ -283,6 +297,9 @@ def _tune(args, watch: InterruptWatch) -> int:
             with quiet_optuna(), storage_errors(spec.storage_url):
                 open_storage(spec.storage_url)
         spec = _with_new_out(spec, out_given)
+        if args.report_only:  # the stored study, read before --out is created or locked
+            with quiet_optuna(), storage_errors(spec.storage_url):
+                study = stored_study(spec)
         lock = claim_directory(spec.out, "--out", reuse=True)
     except (AUVError, OSError) as exc:
         return _error(exc, 2)
@@ -290,10 +307,8 @@ def _tune(args, watch: InterruptWatch) -> int:
         return _interrupted(None, watch)
     try:
         try:
-            with quiet_optuna(), storage_errors(spec.storage_url):
-                if args.report_only:
-                    study = stored_study(spec)
-                else:
+            if not args.report_only:
+                with quiet_optuna(), storage_errors(spec.storage_url):
                     load_or_create(spec, open_storage(spec.storage_url))
         except ConfigError as exc:
             return _error(exc, 2)

@@ -101,10 +101,18 @@ def load_or_create(spec: TuneSpec, storage):
     study = optuna.create_study(storage=storage, study_name=spec.study_name,
                                 directions=["minimize"] * len(spec.objectives),
                                 load_if_exists=True)
+    if study.user_attrs.get("definition") is None:
+        study.set_user_attr("definition", _normal(spec.definition()))
+        return study
+    return _checked_definition(spec, study)
+
+
+def _checked_definition(spec: TuneSpec, study):
+    """``study`` if its stored definition is the spec's (else a ConfigError naming the
+    field); a study stored without one is taken as it is."""
     stored = study.user_attrs.get("definition")
     mine = _normal(spec.definition())
     if stored is None:
-        study.set_user_attr("definition", mine)
         return study
     for key in mine:
         if stored.get(key) != mine[key]:
@@ -118,7 +126,7 @@ def load_or_create(spec: TuneSpec, storage):
 def stored_study(spec: TuneSpec):
     """The spec's study as stored (its definition checked as :func:`load_or_create`
     does); a storage file or a study that does not exist is a ConfigError naming
-    ``--storage`` or ``--study``: nothing is created."""
+    ``--storage`` or ``--study``: nothing is created, nothing written to the storage."""
     import optuna
 
     path = sqlite_path(spec.storage_url) or journal_path(spec.storage_url)
@@ -131,7 +139,9 @@ def stored_study(spec: TuneSpec):
     if spec.study_name not in names:
         raise ConfigError("--study", spec.study_name, f"a study in {spec.storage_shown} "
                           f"(it holds {', '.join(map(repr, names)) or 'none'})")
-    return load_or_create(spec, storage)
+    # loaded, not created: a report writes nothing to the storage
+    return _checked_definition(spec, optuna.load_study(study_name=spec.study_name,
+                                                       storage=storage))
 
 
 def run_worker(spec: TuneSpec, index: int, existing: int, on_trial=None) -> dict:

@@ -1,7 +1,8 @@
 """Figures of a study (PNG, each written whole or not at all).
 
 - ``front.png``: every 2-D projection of the objectives (log-log): all complete trials,
-  the Pareto set, the paper's gains (a star) and the four baselines;
+  the Pareto set, the paper's gains (a star) and the four baselines (a projection with
+  no positive value to draw, as in a study whose trials all failed, says so instead);
 - ``hypervolume.png``: the hypervolume of the front over trials (Optuna's own
   hypervolume, the measure of its ``plot_hypervolume_history``), on the study's log10
   values with the reference point half a decade beyond the worst complete trial on each
@@ -46,20 +47,26 @@ def front_figure(trials, front, base: dict, names, paper_label: str):
     axes = axes[0]
     for ax, (a, b) in zip(axes, pairs, strict=True):
         rows = _finite(trials, a, b)
+        drawn = len(rows)
         ax.scatter([r[a] for r in rows], [r[b] for r in rows], s=8, c="0.75",
                    label="trials")
         rows = sorted(_finite(front, a, b), key=lambda r: r[a])
         ax.scatter([r[a] for r in rows], [r[b] for r in rows], s=16, c=COLORS["hybrid"],
                    label="Pareto set")
         for label, values in base.items():
-            if "failure" in values or not (values[a] > 0 and values[b] > 0):
+            if "failure" in values or not _finite([values], a, b):
                 continue
+            drawn += 1
             star = label == paper_label
             ax.scatter([values[a]], [values[b]], marker=MARKERS.get(label, "o"),
                        s=220 if star else 60, edgecolors="k", zorder=5,
                        label=label + (" = paper's gains" if star else ""))
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        if drawn:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+        else:  # nothing to draw on a log scale: every trial failed or measured <= 0
+            ax.text(0.5, 0.5, "no complete trial or baseline\nwith positive values",
+                    ha="center", va="center", transform=ax.transAxes, color="0.4")
         ax.set_xlabel(LABELS[a])
         ax.set_ylabel(LABELS[b])
         ax.grid(True, which="both", alpha=0.3)

@@ -43,6 +43,9 @@ SAMPLERS = ("nsga2", "tpe")
 DEFINITION = ("family", "ranges", "fixed", "objectives", "engine", "duration", "dt",
               "reference", "perturb", "t_from", "seeds", "noise", "aggregate")
 MAX_SCENARIOS = 1000
+# simulate()'s names of what it refuses when it builds a run, as this spec's fields.
+_RUN_FIELDS = {"controller": "family", "reference": "reference",
+               "ControllerGains.": "fixed."}
 WORKERS_PER_CPU = 4  # more worker processes than this only share the same CPUs
 
 
@@ -151,13 +154,23 @@ class TuneSpec:
         """Every run of a trial, built with the paper's gains, is checked as
         :func:`auv_mujoco.simulate` would check it: an option no run acts on (a
         perturbation of a parameter the planar plant does not read, a seed with no
-        noise) is a ConfigError naming this spec's field, before any trial."""
+        noise) is a ConfigError naming this spec's field, before any trial; so is a
+        run simulate() would refuse when it builds it with the fixed values (a
+        reference in depth for the planar vehicle)."""
         from auv_mujoco.runconfig import RunConfig
+        from auv_mujoco.sweep.grid import check_runnable
+        from auv_mujoco.tune.space import gains_from
 
         fields = {"seed": ("seeds", self.seeds), "noise_std": ("noise", self.noise)}
+        checked: set = set()
         for kwargs in self.scenarios():
             try:
-                RunConfig.from_options(self.family, self.engine, **kwargs)
+                config = RunConfig.from_options(self.family, self.engine, **kwargs)
+                fixed = RunConfig.from_options(
+                    self.family, self.engine, drop_inactive=True,
+                    gains=gains_from({**self.space.paper_values(), **dict(self.fixed)}),
+                    **kwargs) if self.fixed else config
+                check_runnable(fixed, checked, _RUN_FIELDS)  # as simulate() builds it
             except ConfigError as exc:
                 name = exc.field.removeprefix("RunConfig.")
                 if name.startswith("plant_perturbation."):
