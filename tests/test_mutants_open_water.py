@@ -2,7 +2,8 @@
 and the runs it asks for (the free vehicle on the helix, each water's current, the
 observer on every second row), its RMS over ``t >= t_from`` by hand on a stand-in run;
 and ``main``: the arguments it hands to ``measure``, its progress bar's total (every law,
-with and without the observer, in every water: 12 runs) and the lines it prints."""
+with and without the observer, in every water: 12 runs) and the lines it prints; a
+margin of exactly 0 is the aim met."""
 
 import math
 import types
@@ -59,3 +60,9 @@ def test_main_hands_its_defaults_to_measure_and_prints_the_table(monkeypatch, ca
     assert "12/12" in err  # the bar's total: 2 laws x 2 x 3 waters
     open_water.main(["--duration", "3", "--t-from", "1", "--engine", "mujoco"])
     assert seen[1] == (3.0, 1.0, "mujoco")
+
+
+def test_a_run_exactly_on_the_aim_s_bound_meets_it():
+    row = open_water.Row("hybrid", True, (0.0, 0.001, 0.0015))  # bound 2 * 0 + 1 mm
+    assert row.margins == (0.0, -0.0005)
+    assert open_water.format_table([row])[2].endswith("met by 0 mm, missed by 0.5 mm")
