@@ -5,35 +5,15 @@ hybrid and PD controllers, one closed loop over interchangeable engines; the veh
 a value (``Scenario.vehicle``: ``"planar"``, ``"free"`` or one of :func:`register_vehicle`).
 """
 
-import importlib
-
-# Each public name and the module it lives in, imported on first use (PEP 562): a
-# render worker imports this package for its renderer only, and the simulator's modules
-# would bring in numba and scipy (about a CPU-second in each such process).
-_HOMES = {
-    "AUVError": "auv_mujoco.errors", "ConfigError": "auv_mujoco.errors",
-    "DivergenceError": "auv_mujoco.errors", "RenderError": "auv_mujoco.errors",
-    "AUVParams": "auv_mujoco.params", "CONTROLLERS": "auv_mujoco.controllers",
-    "ControllerGains": "auv_mujoco.controllers", "ENGINES": "auv_mujoco.engines",
-    "Result": "auv_mujoco.result", "RunConfig": "auv_mujoco.runconfig",
-    "Scenario": "auv_mujoco.scenario", "simulate": "auv_mujoco.simulate",
-    "VEHICLES": "auv_mujoco.vehicles", "Vehicle": "auv_mujoco.vehicles",
-    "register_vehicle": "auv_mujoco.vehicles",
-}
-
-
-def __getattr__(name: str):
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(home), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted({*globals(), *__all__})
-
+from auv_mujoco.controllers import CONTROLLERS, ControllerGains
+from auv_mujoco.engines import ENGINES
+from auv_mujoco.errors import AUVError, ConfigError, DivergenceError, RenderError
+from auv_mujoco.params import AUVParams
+from auv_mujoco.result import Result
+from auv_mujoco.runconfig import RunConfig
+from auv_mujoco.scenario import Scenario
+from auv_mujoco.simulate import simulate
+from auv_mujoco.vehicles import VEHICLES, Vehicle, register_vehicle
 
 __all__ = [
     "AUVError",
