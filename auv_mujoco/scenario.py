@@ -203,7 +203,7 @@ class Scenario:
                 raise ConfigError("thruster_faults", faults, 'none unless actuators='
                                   '"thrusters" (ideal forces have no thrusters)')
         else:
-            faults = canonical_faults(faults, vehicle.thrusters, self.duration)
+            faults = canonical_faults(faults, vehicle.thrusters, self.duration, self.dt)
         object.__setattr__(self, "thruster_faults", faults)
 
     @property

@@ -19,9 +19,14 @@
       continuous function of ``w`` (they do not jump between equal optima from one step
       to the next) and meet the pseudo-inverse where it leaves the limits.
 
-   If DAQP reports a failure the stage falls back to
-   :func:`scipy.optimize.lsq_linear` (``bvls``) for (a), or keeps (a)'s forces for (b)
-   (counted in :attr:`Allocator.fallbacks`).
+   If DAQP reports a failure or a non-finite result, its workspaces are set up afresh
+   (a failed solve's active set never warm-starts the next one) and the stage falls back
+   to :func:`scipy.optimize.lsq_linear` (``bvls``) for (a), or keeps (a)'s forces for
+   (b) (counted in :attr:`Allocator.fallbacks`). The forces are always finite and
+   within the limits. Calling the allocator refuses a wrench beyond :data:`WRENCH_MAX`
+   (its square overflows); :meth:`Allocator.solve_into` solves one scaled down to it
+   (against thrusters of a few hundred newtons the quadratic term is then far below the
+   rounding of the linear one, so the scale does not change the forces).
 
 Faults: ``efficiency`` (k,) in [0, 1] scales each thruster's column (a thruster at
 ``e`` gives ``e f``): the allocation re-solves over what is left, a thruster at 0 is
@@ -33,6 +38,7 @@ and the wrench that could not be delivered (``w - delivered``).
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import daqp
 import numpy as np
@@ -41,7 +47,10 @@ from scipy.optimize import lsq_linear
 from auv_mujoco.errors import ConfigError
 from auv_mujoco.laws.jit import kernel
 
-__all__ = ["Allocation", "Allocator"]
+__all__ = ["WRENCH_MAX", "WEIGHT_RATIO", "Allocation", "Allocator"]
+
+WRENCH_MAX = 1e150  # [N or N m]: a wrench's largest component (its square is finite)
+WEIGHT_RATIO = 1e4  # the largest effort weight over the smallest (DAQP's stage (b))
 
 _EQUALITY = 5  # DAQP's sense flag of an equality constraint
 # (a): H singular, proximal iterations (eps_prox) run until the iterate moves less than
@@ -101,17 +110,27 @@ class Allocator:
     calling the allocator returns a fresh :class:`Allocation`."""
 
     def __init__(self, matrix, lower, upper, weights=None):
-        self.matrix = np.array(matrix, dtype=float)
+        try:
+            self.matrix = np.array(matrix, dtype=float)
+        except (TypeError, ValueError):
+            self.matrix = None
+        if (self.matrix is None or self.matrix.ndim != 2 or 0 in self.matrix.shape
+                or not np.all(np.isfinite(self.matrix))):
+            raise ConfigError("allocation matrix", matrix, "a finite (m, k) configuration "
+                              "matrix, m and k >= 1")
         m, k = self.matrix.shape
-        self.lower = np.array(lower, dtype=float).reshape(k)
-        self.upper = np.array(upper, dtype=float).reshape(k)
+        self.lower = _vector("allocation lower", lower, k, "finite lower force limits <= 0")
+        self.upper = _vector("allocation upper", upper, k, "finite upper force limits >= 0")
         if np.any(self.lower > 0) or np.any(self.upper < 0):
             raise ConfigError("allocation bounds", (self.lower, self.upper),
                               "lower <= 0 <= upper for every thruster")
-        w = np.ones(k) if weights is None else np.array(weights, dtype=float).reshape(k)
-        if not np.all(np.isfinite(w)) or np.any(w <= 0):
-            raise ConfigError("allocation weights", weights, "k finite weights > 0")
+        expected = f"finite weights > 0, the largest at most {WEIGHT_RATIO:g} times the smallest"
+        w = np.ones(k) if weights is None else _vector("allocation weights", weights, k,
+                                                        expected)
+        if np.any(w <= 0) or w.max() > WEIGHT_RATIO * w.min():
+            raise ConfigError("allocation weights", weights, f"{k} {expected}")
         self.weights = w
+        self._wn = w / w.max()  # the same optima (the objective scaled), DAQP's scale
         self.fallbacks = 0
         self._w = np.zeros(m)
         self._efficiency = None
@@ -124,7 +143,11 @@ class Allocator:
 
     def set_efficiency(self, efficiency) -> None:
         """Re-plan for thrusters giving ``efficiency`` (k,) in [0, 1] of their force."""
-        e = np.array(efficiency, dtype=float).reshape(self.matrix.shape[1])
+        k = self.matrix.shape[1]
+        e = _vector("efficiency", efficiency, k, "shares of each thruster's force in [0, 1]")
+        if np.any(e < 0) or np.any(e > 1):
+            raise ConfigError("efficiency", efficiency,
+                              f"{k} shares of each thruster's force in [0, 1]")
         if self._efficiency is not None and np.array_equal(e, self._efficiency):
             return
         self._efficiency = e
@@ -135,7 +158,7 @@ class Allocator:
         b = self._b_full[:, live]
         self._b = b
         self._lo, self._hi = self.lower[live], self.upper[live]
-        winv = 1.0 / self.weights[live]
+        winv = 1.0 / self._wn[live]
         gram = (b * winv) @ b.T
         self._pinv = np.zeros((k, m))
         self._feasible = bool(np.linalg.matrix_rank(gram) == m)
@@ -164,7 +187,7 @@ class Allocator:
         self._qp1 = daqp.Model()
         self._qp1.settings = _STAGE_A
         self._qp1.setup(self._h1, self._f1, self._a1, self._hi1, self._lo1, self._sense1)
-        self._h2 = np.ascontiguousarray(np.diag(self.weights[self._live]))
+        self._h2 = np.ascontiguousarray(np.diag(self._wn[self._live]))
         self._f2 = np.zeros(n)
         self._a2 = np.ascontiguousarray(self._rows @ b)
         self._hi2 = np.concatenate([self._hi, np.zeros(rank)])
@@ -178,10 +201,11 @@ class Allocator:
     def __call__(self, wrench) -> Allocation:
         m, k = self.matrix.shape
         forces, unmet = np.zeros(k), np.zeros(m)
-        w = np.array(wrench, dtype=float).reshape(m)
-        if not np.all(np.isfinite(w)):
-            raise ConfigError("wrench", wrench, f"{m} finite values (the loop stops a "
-                              "diverging run before allocation)")
+        w = _vector("wrench", wrench, m, f"finite values of magnitude <= {WRENCH_MAX:g}, "
+                    "one per degree of freedom")
+        if np.any(np.abs(w) > WRENCH_MAX):
+            raise ConfigError("wrench", wrench, f"{m} finite values of magnitude <= "
+                              f"{WRENCH_MAX:g} (a larger one's square overflows)")
         pinv = self.solve_into(w, forces, unmet)
         return Allocation(forces, w - unmet, unmet, "pinv" if pinv else "lsq")
 
@@ -190,7 +214,9 @@ class Allocator:
         not delivered into ``unmet`` (m,); True when the pseudo-inverse delivered it
         (step 1), False when the limits bound (step 2). ``wrench`` must be finite (the
         closed loop's ``check_tau`` has checked it; calling the allocator checks it).
-        Past ~1e5 N DAQP sometimes reports a failure: the bvls fallback then solves it."""
+        Past ~1e5 N DAQP sometimes reports a failure: the bvls fallback then solves it.
+        Past :data:`WRENCH_MAX` the bounded solve takes the wrench scaled down to it (the
+        module docstring); ``unmet`` is the wrench as given less the one delivered."""
         if self._feasible and _pinv_into(self._pinv, self._b_full, self.lower, self.upper,
                                          wrench, forces, unmet):
             return True
@@ -203,13 +229,20 @@ class Allocator:
         if self._qp1 is None:
             return np.zeros(0)
         b, lo, hi = self._b, self._lo, self._hi
+        big = float(np.max(np.abs(w)))
+        if big > WRENCH_MAX:  # the same solution (module docstring), no overflow
+            w = w * (WRENCH_MAX / big)
         np.dot(b.T, w, out=self._f1)
         np.negative(self._f1, out=self._f1)
         self._qp1.update(f=self._f1)  # warm: the last solve's active set
         f, _, flag, _ = self._qp1.solve()
-        if flag < 1:
-            self.fallbacks += 1
-            f = lsq_linear(b, w, bounds=(lo, hi), method="bvls", tol=1e-12).x
+        if flag < 1 or not np.all(np.isfinite(f)):
+            self._failed()
+            with warnings.catch_warnings(), np.errstate(all="ignore"):
+                warnings.simplefilter("ignore", RuntimeWarning)
+                f = lsq_linear(b, w, bounds=(lo, hi), method="bvls", tol=1e-12).x
+            if not np.all(np.isfinite(f)):
+                f = np.zeros(len(lo))  # not seen: the forces stay finite regardless
         f = np.clip(f, lo, hi)
         if self._rows.shape[0] == 0:
             return f
@@ -218,7 +251,24 @@ class Allocator:
         self._lo2[len(f):] = d
         self._qp2.update(bupper=self._hi2, blower=self._lo2)
         g, _, flag, _ = self._qp2.solve()
-        if flag < 1:
-            self.fallbacks += 1
+        if flag < 1 or not np.all(np.isfinite(g)):
+            self._failed()
             return f
         return np.clip(g, lo, hi)
+
+    def _failed(self) -> None:
+        """A DAQP failure: counted, and both workspaces set up afresh (no warm start
+        from a failed solve)."""
+        self.fallbacks += 1
+        self._setup_qp()
+
+
+def _vector(field: str, value, n: int, expected: str) -> np.ndarray:
+    """``value`` as a finite float vector of ``n`` values, else one ConfigError."""
+    try:
+        v = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        v = None
+    if v is None or v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise ConfigError(field, value, f"{n} {expected}")
+    return v

@@ -26,13 +26,15 @@ import numbers
 
 import numpy as np
 
-from auv_mujoco.actuation.allocation import Allocator
+from auv_mujoco.actuation.allocation import WRENCH_MAX, Allocator
 from auv_mujoco.actuation.layout import ThrusterLayout
-from auv_mujoco.errors import ConfigError
+from auv_mujoco.errors import ConfigError, DivergenceError
+from auv_mujoco.vehicles.base import TAU_NAMES
 from auv_mujoco.versions import config_hash
 
 __all__ = ["ACTUATORS", "Actuation", "Fault", "actuated_key", "actuation_metadata",
-           "canonical_faults", "check_actuators", "check_faults", "fault_dicts"]
+           "canonical_faults", "check_actuators", "check_faults", "fault_dicts",
+           "fault_step"]
 
 ACTUATORS = ("ideal", "thrusters")  # simulate(..., actuators=...)
 Fault = tuple  # (thruster index, at [s], efficiency)
@@ -70,11 +72,12 @@ def fault_dicts(faults) -> list:
     return out
 
 
-def canonical_faults(faults, layout: ThrusterLayout, duration: float = math.inf) -> tuple:
+def canonical_faults(faults, layout: ThrusterLayout, duration: float = math.inf,
+                     dt: float | None = None) -> tuple:
     """``thruster_faults`` checked (:func:`check_faults`) in their one stored form: by
     time, each ``(("at", t), ("efficiency", e), ("thruster", name))``."""
     return tuple((("at", at), ("efficiency", e), ("thruster", layout.names[i]))
-                 for i, at, e in check_faults(fault_dicts(faults), layout, duration))
+                 for i, at, e in check_faults(fault_dicts(faults), layout, duration, dt))
 
 
 def check_actuators(value) -> str:
@@ -84,11 +87,13 @@ def check_actuators(value) -> str:
     return value
 
 
-def check_faults(faults, layout: ThrusterLayout,
-                 duration: float = math.inf) -> tuple[Fault, ...]:
+def check_faults(faults, layout: ThrusterLayout, duration: float = math.inf,
+                 dt: float | None = None) -> tuple[Fault, ...]:
     """``thruster_faults``: a list of ``{"thruster": index or name, "at": t in [0,
     duration] [s], "efficiency": e in [0, 1]}``, as ``(index, at, e)`` sorted by time
-    (a fault after the run's end would have no effect: refused); one ConfigError
+    (a fault after the run's end would have no effect: refused); with the step ``dt``,
+    each ``at`` a whole number of steps (a fault takes effect at a sample) and at most
+    one fault per thruster and step (two would contradict each other). One ConfigError
     naming the entry and field otherwise."""
     if faults is None:
         return ()
@@ -96,6 +101,7 @@ def check_faults(faults, layout: ThrusterLayout,
         raise ConfigError("thruster_faults", faults,
                           'a list of {"thruster": ..., "at": ..., "efficiency": ...}')
     out = []
+    seen = {}  # (thruster, step or time) -> the entry that set it
     for i, fault in enumerate(faults):
         where = f"thruster_faults[{i}]"
         if not isinstance(fault, dict) or set(fault) != {"thruster", "at", "efficiency"}:
@@ -109,13 +115,41 @@ def check_faults(faults, layout: ThrusterLayout,
         if at > duration:
             raise ConfigError(f"{where}.at", at, f"a time within the run, 0..{duration:g} s "
                               "(a later fault has no effect)")
+        when = float(at)
+        if dt is not None:
+            when = fault_step(at, dt)
+            if when is None:
+                lo = math.floor(at / dt)
+                near = " or ".join(f"{j * dt:.10g}" for j in (lo, lo + 1)
+                                   if j * dt <= duration * (1 + 1e-12))
+                raise ConfigError(f"{where}.at", at, "a time of a whole number of steps of "
+                                  f"dt={dt:g} s (the nearest: {near} s)")
         if (isinstance(eff, bool) or not isinstance(eff, numbers.Real)
                 or not 0.0 <= eff <= 1.0):
             raise ConfigError(f"{where}.efficiency", eff,
                               "a number in [0, 1] (the share of its force the thruster "
                               "still gives)")
+        if (index, when) in seen:
+            raise ConfigError(where, fault, "one fault per thruster and time: "
+                              f"thruster_faults[{seen[index, when]}] already sets thruster "
+                              f"{layout.names[index]!r} at t={at:g} s")
+        seen[index, when] = i
         out.append((index, float(at), float(eff)))
     return tuple(sorted(out, key=lambda f: f[1]))
+
+
+def fault_step(at: float, dt: float) -> int | None:
+    """The sample at which a fault at ``at`` [s] takes effect: ``at / dt`` as a whole
+    number of steps (to 1e-9 of a step, as the sensors' periods), else None."""
+    steps = round(at / dt)
+    return int(steps) if abs(at / dt - steps) <= 1e-9 * max(1.0, steps) else None
+
+
+def _first_sample(at: float, dt: float) -> int:
+    """The first sample at or after ``at``: its step on the grid (:func:`fault_step`),
+    else the next one (only a fault not checked with ``dt``)."""
+    step = fault_step(at, dt)
+    return step if step is not None else math.ceil(at / dt)
 
 
 class Actuation:
@@ -135,6 +169,9 @@ class Actuation:
         self.alpha = np.array([1.0 if t.tau == 0.0 else -math.expm1(-dt / t.tau)
                                for t in layout.thrusters])
         self.faults = tuple(faults)
+        # the sample each fault takes effect at (its time on the step grid, as checked)
+        self._fault_steps = tuple(_first_sample(at, dt) for _, at, _ in self.faults)
+        self._tau_names = tuple("tau_" + TAU_NAMES[s] for s in slots)
         self.commanded = np.zeros((n_samples, k))
         self.thrust = np.zeros((n_samples, k))
         self.unmet = np.zeros((n_samples, len(slots)))
@@ -149,13 +186,20 @@ class Actuation:
     def step(self, n: int, t: float, wrench) -> np.ndarray:
         """Allocate ``wrench`` at sample ``n`` (time ``t``), advance the thrusters one
         step; the forces [N] they give over it (recorded in ``thrust[n]``)."""
-        while self._next_fault < len(self.faults) and self.faults[self._next_fault][1] <= t:
+        while (self._next_fault < len(self.faults)
+               and self._fault_steps[self._next_fault] <= n):
             index, _, eff = self.faults[self._next_fault]
             self.efficiency[index] = eff
             self._next_fault += 1
             self.allocator.set_efficiency(self.efficiency)
+        w = np.asarray(wrench, dtype=float)
+        if not np.all(np.abs(w) <= WRENCH_MAX):
+            j = int(np.flatnonzero(~(np.abs(w) <= WRENCH_MAX))[0])
+            raise DivergenceError(t, n, self._tau_names[j], float(w[j]),
+                                  f"control beyond {WRENCH_MAX:g}: the wrench the thrusters "
+                                  "cannot deliver would overflow its measure")
         u = self.commanded[n]
-        self.allocator.solve_into(np.asarray(wrench, dtype=float), u, self.unmet[n])
+        self.allocator.solve_into(w, u, self.unmet[n])
         u[np.abs(u) < self.dead_band] = 0.0
         np.clip(u, self.lower, self.upper, out=u)
         self.a += (u - self.a) * self.alpha

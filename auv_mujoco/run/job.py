@@ -109,23 +109,30 @@ def _sim_kwargs(args: argparse.Namespace) -> dict:
 
 def checked_faults(args: argparse.Namespace, scenario_fields: dict) -> None:
     """``--thruster-fault``: only with thrusters, and each one a thruster of every
-    studied vehicle's layout, within the run; else one ConfigError naming the option and
-    the value as given."""
+    vehicle the job runs (``--dof 6`` runs the planar runs its cases are compared with),
+    within the run; else one ConfigError naming the option and the value as given."""
+    import re
+
     if not args.thruster_fault:
         return
     if scenario_fields.get("actuators", "ideal") != "thrusters":
         raise ConfigError("--thruster-fault", args.thruster_fault[0][0],
                           "a fault of a run with thrusters (add --actuators thrusters)")
     fields = {k: v for k, v in scenario_fields.items() if k not in ("vehicle", "dof")}
-    for vehicle in studied_vehicles(args.dof):
+
+    def given(match: re.Match) -> str:
+        return f"--thruster-fault {args.thruster_fault[int(match[1])][0]}"
+
+    for vehicle in studied_vehicles(None if args.dof == 6 else args.dof):
         try:
             Scenario(**fields, vehicle=vehicle.name)
         except ConfigError as exc:
             index, _, part = exc.field.removeprefix("thruster_faults[").partition("]")
             if not (exc.field.startswith("thruster_faults[") and index.isdigit()):
                 raise
+            expected = re.sub(r"thruster_faults\[(\d+)\]", given, exc.expected)
             raise ConfigError("--thruster-fault", args.thruster_fault[int(index)][0],
-                              f"{exc.expected} ({part.lstrip('.') or 'the fault'}, on "
+                              f"{expected} ({part.lstrip('.') or 'the fault'}, on "
                               f"the {vehicle.name} vehicle)") from None
 
 
