@@ -85,6 +85,7 @@ def test_a_failed_stage_a_is_solved_by_bvls_and_counted_once_per_solve():
     out = alloc([2000.0, 0.0, 0.0])  # full surge: every thruster at its 200 N limit
     assert alloc.fallbacks == 1
     np.testing.assert_allclose(out.forces, 200.0, atol=1e-9)
+    alloc._qp1 = _Failing(alloc._qp1)  # a failure rebuilt the workspace: fail it again
     alloc([2000.0, 0.0, 0.0])
     assert alloc.fallbacks == 2
 
@@ -96,5 +97,6 @@ def test_a_failed_stage_b_keeps_stage_a_and_is_counted_once_per_solve():
     assert alloc.fallbacks == 1
     np.testing.assert_allclose(out.forces, 200.0, atol=1e-9)
     np.testing.assert_allclose(out.unmet, [2000 - 800 * H, 0, 0], atol=1e-9)
+    alloc._qp2 = _Failing(alloc._qp2)  # a failure rebuilt the workspace: fail it again
     alloc([-2000.0, 0.0, 0.0])
     assert alloc.fallbacks == 2

@@ -57,7 +57,7 @@ def test_a_reference_in_depth_on_the_planar_vehicle_is_refused_before_the_sweep(
     assert sweep_main(["--config", str(config), "--controllers", "hybrid", "--duration",
                        "0.1", "--no-figures", "--workers", "0", "--out", str(out)]) == 2
     assert _one_line(capsys.readouterr().err).startswith(
-        "error: scenario.reference='helix' is invalid")
+        f"error: {config}: [scenario] reference='helix' is invalid")
     assert not out.exists()
     with pytest.raises(ConfigError, match="scenario.reference"):
         SweepSpec(controllers=("hybrid",), scenario={"reference": "helix"}).runs()
@@ -87,7 +87,8 @@ TUNE = ["--duration", "0.2", "--workers", "0", "--trials", "2", "--no-confirm",
 def test_the_tuner_refuses_a_scenario_its_runs_cannot_run(tmp_path, capsys):
     out = tmp_path / "x"
     assert tune_main([*TUNE, "--reference", "helix", "--out", str(out)]) == 2
-    assert _one_line(capsys.readouterr().err).startswith("error: reference='helix' is invalid")
+    assert _one_line(capsys.readouterr().err).startswith(
+        "error: Scenario.reference='helix' is invalid")
     assert not out.exists()
     with pytest.raises(ConfigError, match="reference"):
         TuneSpec(reference="lawnmower", duration=0.2)

@@ -386,7 +386,7 @@ def test_effective_gains_are_exactly_the_options_a_run_reads():
 
     other = {"mu": 0.7, "surface": "caputo", "equivalent": "paper", "hybrid_sign": "paper",
              "yaw": "hold", "switching": "sat", "saturation": (50.0, 50.0, 5.0),
-             "memory_window": 3, "attitude": "restoring"}
+             "memory_window": 3, "attitude": "restoring", "observer": "disturbance"}
     base = ControllerGains()
     for controller in ("fsmc", "hybrid", "pd"):
         for name in ControllerGains.field_names():
