@@ -330,7 +330,10 @@ class Worker:
         return env
 
     def pytest(self, tests, env, timeout) -> tuple[str, float, str]:
-        cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+        # -n 0: one process per mutant (the default run's two xdist workers and their
+        # loop warm-up would multiply the cost of every mutant)
+        cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p",
+               "no:cacheprovider", *tests]
         start = time.monotonic()
         try:
             proc = subprocess.run(cmd, cwd=self.repo, env=env, timeout=timeout,
