@@ -241,7 +241,7 @@ def test_every_speed_table_figure_is_listed():
 
 
 def test_mujoco_speed_section_is_dated_and_listed():
-    section = _text("docs/mujoco.md").split("## Speed", 1)[1]
+    section = _text("docs/mujoco.md").split("## Speed", 1)[1].split("\n## ", 1)[0]
     prose = re.sub(r"```.*?```", "", section, flags=re.S)
     entries = [e for e in DATA["timings"] if e["doc"] == "docs/mujoco.md"]
     assert all(e["measured"] in section for e in entries)

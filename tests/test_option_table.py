@@ -452,13 +452,16 @@ def test_odd_api_inputs_are_one_package_error(kwargs, line):
                     compiled=False).metadata["gains"]["memory_window"] == 4
 
 
+# The laws a sweep on the paper's path can run (pid acts on paths in depth only).
+_PLANE_LAWS = sorted(c for c in CONTROLLERS
+                     if not getattr(CONTROLLERS.lookup(c), "in_depth_only", False))
 _GAIN_VALUES = {name: [_changed(name, getattr(ControllerGains(), name)),
                        getattr(ControllerGains(), name)]
                 for name in ControllerGains.field_names()}
 
 
 @settings(max_examples=40, deadline=None)
-@given(controllers=st.lists(st.sampled_from(sorted(CONTROLLERS)), min_size=1, max_size=3,
+@given(controllers=st.lists(st.sampled_from(_PLANE_LAWS), min_size=1, max_size=3,
                             unique=True),
        name=st.sampled_from(sorted(_GAIN_VALUES)), dof=st.sampled_from([3, 6]),
        both=st.booleans())
