@@ -77,3 +77,27 @@ LONGEST_FIRST = ("test_six_dof.py", "test_workers.py", "test_docs.py", "test_fir
 def pytest_collection_modifyitems(items):
     rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable
+
+
+@pytest.fixture(scope="module")
+def render_process():
+    """One render process started like VideoRenderer's (spawned with the GL backend);
+    the test is skipped where no off-screen backend works."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from auv_mujoco.errors import RenderError
+    from auv_mujoco.render.backend import backend_environment, select_backend
+    from auv_mujoco.render.worker import ping
+
+    try:
+        backend = select_backend()
+    except RenderError as exc:
+        pytest.skip(f"no off-screen OpenGL backend: {exc}")
+    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        with backend_environment(backend):
+            pool.submit(ping).result()
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)

@@ -2,8 +2,6 @@
 the vehicle; settings and errors."""
 
 import dataclasses
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 
 import imageio_ffmpeg
 import mujoco
@@ -21,9 +19,8 @@ from auv_mujoco.render import (
     render_video,
 )
 from auv_mujoco.render import backend as backend_module
-from auv_mujoco.render.backend import backend_environment
 from auv_mujoco.render.polyline import simplify
-from auv_mujoco.render.worker import RenderJob, ping, render_chunk
+from auv_mujoco.render.worker import RenderJob, render_chunk
 
 TINY = RenderSettings(width=64, height=64, fps=10, speed=1.0, workers=1, chunk=3)
 
@@ -206,19 +203,6 @@ def hull_pixels(frame: np.ndarray, rgb: np.ndarray) -> int:
     chroma = p / np.maximum(total, 1e-9)[:, None]
     near = np.linalg.norm(chroma - rgb / rgb.sum(), axis=1) < HULL_CHROMA_TOL
     return int(np.count_nonzero(near & (total > 0.3 * rgb.sum())))
-
-
-@pytest.fixture(scope="module")
-def render_process():
-    """One render process started like VideoRenderer's (spawned with the GL backend)."""
-    backend = _backend_or_skip()
-    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
-    try:
-        with backend_environment(backend):
-            pool.submit(ping).result()
-        yield pool
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
 @pytest.fixture(scope="module")

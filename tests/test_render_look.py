@@ -2,38 +2,17 @@
 squares stream past the tracking camera; the drawn reference is the run's own (a
 circle on the circle reference); the 6-DOF video follows the job's camera."""
 
-import multiprocessing
 import types
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
-import pytest
 
-from auv_mujoco import RenderError, Result
+from auv_mujoco import Result
 from auv_mujoco.render import RenderSettings, make_tracks
-from auv_mujoco.render import backend as backend_module
-from auv_mujoco.render.backend import backend_environment
-from auv_mujoco.render.worker import RenderJob, ping, render_chunk
+from auv_mujoco.render.worker import RenderJob, render_chunk
 from auv_mujoco.vehicles import FREE, PLANAR
 
 SMALL = RenderSettings(width=96, height=72, fps=1, speed=1.0, workers=1, chunk=4)
-
-
-@pytest.fixture(scope="module")
-def render_process():
-    """One render process started like VideoRenderer's (spawned with the GL backend)."""
-    try:
-        backend = backend_module.select_backend()
-    except RenderError as exc:
-        pytest.skip(f"no off-screen OpenGL backend: {exc}")
-    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
-    try:
-        with backend_environment(backend):
-            pool.submit(ping).result()
-        yield pool
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def straight_run(vehicle=PLANAR, t_end: float = 3.0) -> Result:
