@@ -586,20 +586,14 @@ def _record(path: Path, record) -> dict:
                           " or ".join(map(str, DOFS)))
     if field(trajectory, "rows", int, where) < 0:
         raise ConfigError(f"{path}: {where}rows", trajectory["rows"], "a count (>= 0)")
-    thrusters = trajectory.get("thrusters")
-    if thrusters is not None and (
-            not isinstance(thrusters, list) or not thrusters
-            or not all(isinstance(n, str) and n.isidentifier() for n in thrusters)
-            or len(set(thrusters)) != len(thrusters)):
-        raise ConfigError(f"{path}: {where}thrusters", thrusters,
-                          "a list of distinct thruster names, or absent")
-    measured = trajectory.get("measured")
-    if measured is not None and (
-            not isinstance(measured, list) or not measured
-            or not all(isinstance(n, str) and n.isidentifier() for n in measured)
-            or len(set(measured)) != len(measured)):
-        raise ConfigError(f"{path}: {where}measured", measured,
-                          "a list of distinct measured state names, or absent")
+    for key, what in (("thrusters", "thruster names"), ("measured", "measured state names")):
+        names = trajectory.get(key)
+        if names is not None and (
+                not isinstance(names, list) or not names
+                or not all(isinstance(n, str) and n.isidentifier() for n in names)
+                or len(set(names)) != len(names)):
+            raise ConfigError(f"{path}: {where}{key}", names,
+                              f"a list of distinct {what}, or absent")
     digests = field(trajectory, "sha256", dict, where)
     if set(digests) != set(_columns(trajectory)) or not all(
             isinstance(v, str) for v in digests.values()):
